@@ -1,0 +1,33 @@
+# The front door. `make run` and `make test` are the two commands of the README.
+BUILD_DIR ?= build
+BUILD_TYPE ?= RelWithDebInfo
+JOBS ?= $(shell nproc)
+LISTEN ?= 127.0.0.1:50051
+
+.PHONY: all deps configure build test run clean
+
+all: build
+
+deps:
+	@bash scripts/install-deps.sh
+
+$(BUILD_DIR)/CMakeCache.txt:
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE)
+
+configure: deps $(BUILD_DIR)/CMakeCache.txt
+
+build: configure
+	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+test: build
+	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+run: build
+	@if [ -x $(BUILD_DIR)/bin/orientd ]; then \
+	  exec $(BUILD_DIR)/bin/orientd --listen=$(LISTEN); \
+	else \
+	  echo "orientd is not built yet (the service lands with issue #3)"; exit 1; \
+	fi
+
+clean:
+	rm -rf $(BUILD_DIR)

@@ -1,0 +1,16 @@
+# orient::core — the rotation math. Plain C++ and Abseil: no gRPC, no protobuf.
+add_library(orient_core
+  axis_angle.cc
+  convert.cc
+  euler.cc
+  frames.cc
+  quaternion.cc
+  rotation_matrix.cc
+  spec.cc
+  internal/nearest_rotation.cc
+)
+add_library(orient::core ALIAS orient_core)
+target_include_directories(orient_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(orient_core
+  PUBLIC absl::status absl::statusor absl::strings absl::span
+  PRIVATE orient::warnings)

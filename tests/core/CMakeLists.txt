@@ -1,0 +1,11 @@
+# Core library tests. One executable per header; Eigen 3.4 is the independent oracle.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+function(orient_core_test name)
+  add_executable(${name} ${name}.cc)
+  target_link_libraries(${name} PRIVATE orient::core orient::testing Eigen3::Eigen
+                        GTest::gtest GTest::gmock GTest::gtest_main orient::warnings)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# orient_core_test(quaternion_test)  ... added as the tests land
