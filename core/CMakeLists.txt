@@ -7,6 +7,7 @@ add_library(orient_core
   quaternion.cc
   rotation_matrix.cc
   spec.cc
+  internal/codec.cc
   internal/nearest_rotation.cc
 )
 add_library(orient::core ALIAS orient_core)

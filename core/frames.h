@@ -110,9 +110,12 @@ class FrameChange {
 
   SignedPermutation c_world_{};
   SignedPermutation c_body_{};
-  int det_ = 1;                   // det C_w = det C_b
-  Quaternion d_;                  // quaternion of the proper rotation C_w·C_bᵀ
-  bool identity_ = false;
+  int det_ = 1;         // det C_w = det C_b
+  int perm_[3] = {0, 1, 2};       // det·C_b as a permutation with signs:
+  double sign_[3] = {1, 1, 1};    //   (det·C_b·v)[r] = sign_[r]·v[perm_[r]]
+  Quaternion d_;        // quaternion of the proper rotation D = C_w·C_bᵀ
+  bool d_identity_ = true;
+  bool identity_ = true;
 };
 
 }  // namespace orient

@@ -1,0 +1,124 @@
+#include "core/convert.h"
+
+#include <limits>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "core/internal/codec.h"
+#include "core/status_macros.h"
+
+namespace orient {
+namespace {
+
+// "spec 'quat', values w x y z": every sample message names the order of the values.
+std::string Context(const Spec& spec) {
+  return absl::StrCat("spec '", FormatSpec(spec), "', values ",
+                      absl::StrJoin(ValueNames(spec), " "));
+}
+
+}  // namespace
+
+absl::string_view SampleErrorName(SampleError e) {
+  switch (e) {
+    case SampleError::kNone: return "none";
+    case SampleError::kNonFinite: return "non_finite";
+    case SampleError::kQuaternionNormTooSmall: return "quaternion_norm_too_small";
+    case SampleError::kMatrixNotOrthonormal: return "matrix_not_orthonormal";
+    case SampleError::kMatrixReflection: return "matrix_reflection";
+    case SampleError::kMatrixDegenerate: return "matrix_degenerate";
+    case SampleError::kZeroAxis: return "zero_axis";
+  }
+  return "unknown";
+}
+
+Converter::Converter(Spec from, Spec to, std::optional<FrameChange> change)
+    : from_(std::move(from)),
+      to_(std::move(to)),
+      change_(std::move(change)),
+      in_width_(ValueCount(from_)),
+      out_width_(ValueCount(to_)) {}
+
+absl::StatusOr<Converter> Converter::Create(const Spec& from, const Spec& to) {
+  absl::Status s = ValidateSpec(from);
+  if (!s.ok()) return absl::InvalidArgumentError(absl::StrCat("from spec: ", s.message()));
+  s = ValidateSpec(to);
+  if (!s.ok()) return absl::InvalidArgumentError(absl::StrCat("to spec: ", s.message()));
+  if (from.frame.has_value() != to.frame.has_value()) {
+    const Spec& with = from.frame ? from : to;
+    const Spec& without = from.frame ? to : from;
+    return absl::InvalidArgumentError(absl::StrCat(
+        "spec '", FormatSpec(with), "' has a frame but '", FormatSpec(without),
+        "' has none: give both sides a frame (e.g. @ned and @ros) or neither"));
+  }
+  std::optional<FrameChange> change;
+  if (from.frame) {
+    ORIENT_ASSIGN_OR_RETURN(FrameChange c, FrameChange::Create(*from.frame, *to.frame));
+    if (!c.is_identity()) change = c;
+  }
+  return Converter(from, to, std::move(change));
+}
+
+absl::StatusOr<Converter> Converter::Create(absl::string_view from, absl::string_view to) {
+  ORIENT_ASSIGN_OR_RETURN(Spec f, ParseSpec(from));
+  ORIENT_ASSIGN_OR_RETURN(Spec t, ParseSpec(to));
+  return Create(f, t);
+}
+
+absl::Status Converter::ConvertBatch(absl::Span<const double> in, absl::Span<double> out,
+                                     absl::Span<SampleStatus> status) const {
+  if (in.size() % in_width_ != 0) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "expected a multiple of %d values (%s), got %d", in_width_, Context(from_),
+        in.size()));
+  }
+  const size_t n = in.size() / in_width_;
+  if (out.size() != n * out_width_ || status.size() != n) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "output buffers for %d samples need %d values and %d statuses, got %d and %d", n,
+        n * out_width_, n, out.size(), status.size()));
+  }
+  const internal::Layout from = internal::MakeLayout(from_);
+  const internal::Layout to = internal::MakeLayout(to_);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (size_t i = 0; i < n; ++i) {
+    SampleStatus& st = status[i];
+    st = SampleStatus();
+    double* o = out.data() + i * out_width_;
+    internal::Quat q;
+    if (!internal::Decode(from, in.data() + i * in_width_, &q, &st)) {
+      for (int k = 0; k < out_width_; ++k) o[k] = nan;
+      continue;
+    }
+    if (change_) {
+      const Quaternion c =
+          change_->Apply(Quaternion::FromUnitWxyzUnchecked(q.w, q.x, q.y, q.z));
+      q = {c.w(), c.x(), c.y(), c.z()};
+    }
+    internal::Encode(to, q, o, &st);
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<Converter::Sample> Converter::ConvertOne(absl::Span<const double> in) const {
+  if (in.size() != static_cast<size_t>(in_width_)) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "expected %d values (%s), got %d", in_width_, Context(from_), in.size()));
+  }
+  Sample sample;
+  sample.values.resize(out_width_);
+  SampleStatus st;
+  ORIENT_RETURN_IF_ERROR(
+      ConvertBatch(in, absl::MakeSpan(sample.values), absl::MakeSpan(&st, 1)));
+  if (!st.ok()) return SampleToStatus(st);
+  sample.gimbal_lock = st.gimbal_lock;
+  return sample;
+}
+
+absl::Status Converter::SampleToStatus(const SampleStatus& s) const {
+  if (s.ok()) return absl::OkStatus();
+  return absl::InvalidArgumentError(
+      absl::StrCat(internal::SampleErrorText(s, from_), " (", Context(from_), ")"));
+}
+
+}  // namespace orient
