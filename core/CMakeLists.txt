@@ -1,12 +1,15 @@
 # orient::core — the rotation math. Plain C++ and Abseil: no gRPC, no protobuf.
 add_library(orient_core
   axis_angle.cc
+  continuity.cc
   convert.cc
   euler.cc
   frames.cc
   quaternion.cc
   rotation_matrix.cc
+  slerp.cc
   spec.cc
+  stream.cc
   internal/codec.cc
   internal/nearest_rotation.cc
 )

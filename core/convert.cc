@@ -28,6 +28,7 @@ absl::string_view SampleErrorName(SampleError e) {
     case SampleError::kMatrixReflection: return "matrix_reflection";
     case SampleError::kMatrixDegenerate: return "matrix_degenerate";
     case SampleError::kZeroAxis: return "zero_axis";
+    case SampleError::kTimestampOutOfOrder: return "timestamp_out_of_order";
   }
   return "unknown";
 }
@@ -96,6 +97,62 @@ absl::Status Converter::ConvertBatch(absl::Span<const double> in, absl::Span<dou
       q = {c.w(), c.x(), c.y(), c.z()};
     }
     internal::Encode(to, q, o, &st);
+  }
+  return absl::OkStatus();
+}
+
+absl::Status Converter::ToQuaternions(absl::Span<const double> in, absl::Span<double> q,
+                                      absl::Span<SampleStatus> status) const {
+  if (in.size() % in_width_ != 0) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "expected a multiple of %d values (%s), got %d", in_width_, Context(from_),
+        in.size()));
+  }
+  const size_t n = in.size() / in_width_;
+  if (q.size() != 4 * n || status.size() != n) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "quaternion buffers for %d samples need %d values and %d statuses, got %d and %d", n,
+        4 * n, n, q.size(), status.size()));
+  }
+  const internal::Layout from = internal::MakeLayout(from_);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (size_t i = 0; i < n; ++i) {
+    SampleStatus& st = status[i];
+    st = SampleStatus();
+    internal::Quat r;
+    double* o = q.data() + 4 * i;
+    if (!internal::Decode(from, in.data() + i * in_width_, &r, &st)) {
+      o[0] = o[1] = o[2] = o[3] = nan;
+      continue;
+    }
+    if (change_) {
+      const Quaternion c = change_->Apply(Quaternion::FromUnitWxyzUnchecked(r.w, r.x, r.y, r.z));
+      r = {c.w(), c.x(), c.y(), c.z()};
+    }
+    o[0] = r.w, o[1] = r.x, o[2] = r.y, o[3] = r.z;
+  }
+  return absl::OkStatus();
+}
+
+absl::Status Converter::FromQuaternions(absl::Span<const double> q, absl::Span<double> out,
+                                        absl::Span<SampleStatus> status) const {
+  const size_t n = q.size() / 4;
+  if (q.size() % 4 != 0 || out.size() != n * out_width_ || status.size() != n) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "FromQuaternions: %d quaternion values need %d outputs and %d statuses, got %d "
+        "and %d",
+        q.size(), n * out_width_, n, out.size(), status.size()));
+  }
+  const internal::Layout to = internal::MakeLayout(to_);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (size_t i = 0; i < n; ++i) {
+    double* o = out.data() + i * out_width_;
+    if (!status[i].ok()) {
+      for (int k = 0; k < out_width_; ++k) o[k] = nan;
+      continue;
+    }
+    const double* r = q.data() + 4 * i;
+    internal::Encode(to, {r[0], r[1], r[2], r[3]}, o, &status[i]);
   }
   return absl::OkStatus();
 }

@@ -35,7 +35,11 @@ enum class SampleError : uint8_t {
   kMatrixReflection,        // det < 0
   kMatrixDegenerate,        // orthonormalize: the nearest rotation is not unique
   kZeroAxis,                // axis–angle with a zero axis and a non-zero angle
+  kTimestampOutOfOrder,     // streams: a timestamp not after the previous sample's
 };
+
+// The number of SampleError values, for tables indexed by kind.
+inline constexpr int kSampleErrorKinds = 8;
 
 // A stable snake_case name for logs and metrics ("non_finite", …).
 absl::string_view SampleErrorName(SampleError e);
@@ -45,7 +49,10 @@ struct SampleStatus {
   SampleError error = SampleError::kNone;
   bool gimbal_lock = false;  // Euler outputs only: the sample was gimbal-locked
   uint8_t value_index = 0;   // kNonFinite: the first bad value's index in the sample
-  double detail = 0;         // the norm, the orthonormality error or the determinant
+  double detail = 0;         // the bad value, the norm, the orthonormality error or the det
+  // kTimestampOutOfOrder: the sample's timestamp and the previous one it did not follow.
+  int64_t timestamp_ns = 0;
+  int64_t previous_timestamp_ns = 0;
 
   bool ok() const { return error == SampleError::kNone; }
 };
@@ -66,6 +73,17 @@ class Converter {
   // out or status of the wrong size. Otherwise OK, with one SampleStatus per sample.
   absl::Status ConvertBatch(absl::Span<const double> in, absl::Span<double> out,
                             absl::Span<SampleStatus> status) const;
+
+  // The two halves of ConvertBatch, for stream processing that works between them
+  // (resampling, continuity). ToQuaternions writes, per sample, the unit quaternion
+  // (w x y z, 4 values, sign as computed) of the rotation in `to`'s frame, before `to`'s
+  // `passive`; FromQuaternions writes those in `to`. Same size rules as ConvertBatch (q holds
+  // 4 values per sample). A bad sample's quaternion is NaN; FromQuaternions leaves the
+  // error of a sample whose status is not ok and writes NaN for it.
+  absl::Status ToQuaternions(absl::Span<const double> in, absl::Span<double> q,
+                             absl::Span<SampleStatus> status) const;
+  absl::Status FromQuaternions(absl::Span<const double> q, absl::Span<double> out,
+                               absl::Span<SampleStatus> status) const;
 
   struct Sample {
     std::vector<double> values;

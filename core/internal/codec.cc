@@ -62,6 +62,11 @@ std::string SampleErrorText(const SampleStatus& s, const Spec& spec) {
                              "needs a non-zero axis",
                              s.detail * (degrees ? kDegPerRad : 1.0),
                              degrees ? " deg" : " rad");
+    case SampleError::kTimestampOutOfOrder:
+      return absl::StrFormat(
+          "timestamp %d ns is not after the previous sample's %d ns: timestamps must "
+          "increase",
+          s.timestamp_ns, s.previous_timestamp_ns);
   }
   return "unknown sample error";
 }
