@@ -1,0 +1,115 @@
+#include "client/cpp/orient_client.h"
+
+#include <grpcpp/client_context.h>
+#include <grpcpp/create_channel.h>
+#include <grpcpp/security/credentials.h>
+#include <grpcpp/support/channel_arguments.h>
+
+#include <algorithm>
+#include <limits>
+#include <utility>
+
+#include "absl/status/status.h"
+#include "client/cpp/status.h"
+
+namespace orient::client {
+namespace {
+
+using ServingStatus = grpc::health::v1::HealthCheckResponse::ServingStatus;
+
+// Sets `context`'s deadline `timeout` from now (none when infinite).
+void SetDeadline(grpc::ClientContext* context, absl::Duration timeout) {
+  if (timeout == absl::InfiniteDuration()) return;
+  context->set_deadline(absl::ToChronoTime(absl::Now() + timeout));
+}
+
+int ClampToInt(int64_t v) {
+  return static_cast<int>(std::min<int64_t>(v, std::numeric_limits<int>::max()));
+}
+
+}  // namespace
+
+OrientClient::OrientClient(std::shared_ptr<grpc::Channel> channel, const ClientOptions& options)
+    : channel_(std::move(channel)),
+      stub_(v1::OrientService::NewStub(channel_)),
+      health_(grpc::health::v1::Health::NewStub(channel_)),
+      options_(options) {}
+
+absl::StatusOr<OrientClient> OrientClient::Create(absl::string_view target,
+                                                  const ClientOptions& options) {
+  if (target.empty()) {
+    return absl::InvalidArgumentError("server address is empty: expected HOST:PORT");
+  }
+  grpc::ChannelArguments args;
+  args.SetMaxReceiveMessageSize(ClampToInt(options.max_message_bytes));
+  args.SetMaxSendMessageSize(ClampToInt(options.max_message_bytes));
+  auto channel = grpc::CreateCustomChannel(std::string(target),
+                                           grpc::InsecureChannelCredentials(), args);
+  return OrientClient(std::move(channel), options);
+}
+
+OrientClient OrientClient::FromChannel(std::shared_ptr<grpc::Channel> channel,
+                                       const ClientOptions& options) {
+  return OrientClient(std::move(channel), options);
+}
+
+absl::StatusOr<v1::ConvertResponse> OrientClient::Convert(
+    const v1::ConvertRequest& request) const {
+  grpc::ClientContext context;
+  SetDeadline(&context, options_.timeout);
+  v1::ConvertResponse response;
+  absl::Status status = FromGrpcStatus(stub_->Convert(&context, request, &response));
+  if (!status.ok()) return status;
+  return response;
+}
+
+absl::StatusOr<v1::ConvertResponse> OrientClient::Convert(
+    absl::string_view from, absl::string_view to, absl::Span<const double> values) const {
+  v1::ConvertRequest request;
+  request.mutable_from()->set_text(std::string(from));
+  request.mutable_to()->set_text(std::string(to));
+  request.mutable_batch()->mutable_values()->Assign(values.begin(), values.end());
+  return Convert(request);
+}
+
+absl::StatusOr<v1::DescribeResponse> OrientClient::Describe() const {
+  grpc::ClientContext context;
+  SetDeadline(&context, options_.timeout);
+  v1::DescribeResponse response;
+  absl::Status status =
+      FromGrpcStatus(stub_->Describe(&context, v1::DescribeRequest(), &response));
+  if (!status.ok()) return status;
+  return response;
+}
+
+absl::StatusOr<ServingStatus> OrientClient::Health(absl::string_view service) const {
+  grpc::ClientContext context;
+  SetDeadline(&context, options_.timeout);
+  grpc::health::v1::HealthCheckRequest request;
+  request.set_service(std::string(service));
+  grpc::health::v1::HealthCheckResponse response;
+  absl::Status status = FromGrpcStatus(health_->Check(&context, request, &response));
+  if (!status.ok()) return status;
+  return response.status();
+}
+
+std::unique_ptr<ConvertStream> OrientClient::OpenStream() const {
+  auto context = std::make_unique<grpc::ClientContext>();
+  SetDeadline(context.get(), options_.stream_timeout);
+  return ConvertStream::Open(stub_, std::move(context));
+}
+
+absl::string_view ServingStatusName(ServingStatus s) {
+  switch (s) {
+    case grpc::health::v1::HealthCheckResponse::SERVING:
+      return "SERVING";
+    case grpc::health::v1::HealthCheckResponse::NOT_SERVING:
+      return "NOT_SERVING";
+    case grpc::health::v1::HealthCheckResponse::SERVICE_UNKNOWN:
+      return "SERVICE_UNKNOWN";
+    default:
+      return "UNKNOWN";
+  }
+}
+
+}  // namespace orient::client

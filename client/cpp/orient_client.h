@@ -1,0 +1,92 @@
+// OrientClient: a small C++ client of orient.v1.OrientService and of the server's health
+// service. Every call returns absl::Status / absl::StatusOr and runs under a deadline.
+//
+//   ORIENT_ASSIGN_OR_RETURN(OrientClient client, OrientClient::Create("127.0.0.1:50051"));
+//   ORIENT_ASSIGN_OR_RETURN(v1::ConvertResponse r,
+//                           client.Convert("quat@ned", "ypr:deg@ros", {1, 0, 0, 0}));
+//   // r.result().values() == {90, 0, 0}
+//
+// Errors are the server's gRPC status, code for code (status.h): kInvalidArgument for a bad
+// spec or a malformed batch, kUnavailable when no server answers, kDeadlineExceeded when the
+// call's deadline passed. Bad samples are not call errors: they come back as SampleErrors
+// inside the result. The client never converts anything itself.
+//
+// Thread safety: an OrientClient is cheap to copy (it shares one channel) and may be used from
+// several threads at once.
+#ifndef ORIENT_CLIENT_CPP_ORIENT_CLIENT_H_
+#define ORIENT_CLIENT_CPP_ORIENT_CLIENT_H_
+
+#include <grpcpp/channel.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "absl/time/time.h"
+#include "absl/types/span.h"
+#include "client/cpp/convert_stream.h"
+#include "grpc/health/v1/health.grpc.pb.h"
+#include "orient/v1/orient_service.grpc.pb.h"
+
+namespace orient::client {
+
+struct ClientOptions {
+  // The deadline of each unary call (Convert, Describe, Health), from the moment it starts.
+  absl::Duration timeout = absl::Seconds(10);
+  // The deadline of a whole ConvertStream, from the moment it opens; infinite by default, as a
+  // stream may follow a live source for hours.
+  absl::Duration stream_timeout = absl::InfiniteDuration();
+  // The largest message sent or received, in bytes (orientd's default is 16 MiB).
+  int64_t max_message_bytes = 16 << 20;
+};
+
+class OrientClient {
+ public:
+  // Returns a client for `target` ("127.0.0.1:50051", "dns:///host:50051", "unix:/path"),
+  // over an insecure channel. Does not connect yet: a server that is down shows as
+  // kUnavailable on the first call. Errors: kInvalidArgument for an empty target.
+  static absl::StatusOr<OrientClient> Create(absl::string_view target,
+                                             const ClientOptions& options = {});
+
+  // Returns a client on an existing channel (tests, custom credentials).
+  static OrientClient FromChannel(std::shared_ptr<grpc::Channel> channel,
+                                  const ClientOptions& options = {});
+
+  const ClientOptions& options() const { return options_; }
+
+  // Converts one batch: the request as given (specs, values, timestamps, source_id).
+  absl::StatusOr<v1::ConvertResponse> Convert(const v1::ConvertRequest& request) const;
+
+  // Converts `values` (N samples of `from`, packed) to `to`, both given as text specs.
+  absl::StatusOr<v1::ConvertResponse> Convert(absl::string_view from, absl::string_view to,
+                                              absl::Span<const double> values) const;
+
+  // Returns what the server supports: representations, sequences, options, frames, limits.
+  absl::StatusOr<v1::DescribeResponse> Describe() const;
+
+  // Returns the serving status of `service` ("" for the whole server, or
+  // "orient.v1.OrientService") from grpc.health.v1.Health/Check. Errors: kNotFound when the
+  // server does not know the service; kUnavailable when it does not answer.
+  absl::StatusOr<grpc::health::v1::HealthCheckResponse::ServingStatus> Health(
+      absl::string_view service = "") const;
+
+  // Opens a ConvertStream under options().stream_timeout. See convert_stream.h.
+  std::unique_ptr<ConvertStream> OpenStream() const;
+
+ private:
+  OrientClient(std::shared_ptr<grpc::Channel> channel, const ClientOptions& options);
+
+  std::shared_ptr<grpc::Channel> channel_;
+  std::shared_ptr<v1::OrientService::Stub> stub_;
+  std::shared_ptr<grpc::health::v1::Health::Stub> health_;
+  ClientOptions options_;
+};
+
+// The name of a serving status: "SERVING", "NOT_SERVING", "UNKNOWN", "SERVICE_UNKNOWN".
+absl::string_view ServingStatusName(grpc::health::v1::HealthCheckResponse::ServingStatus s);
+
+}  // namespace orient::client
+
+#endif  // ORIENT_CLIENT_CPP_ORIENT_CLIENT_H_
