@@ -1,0 +1,28 @@
+# orientd: the gRPC server. A thin executable (main.cc) over orient_server_lib, which tests and
+# tools may link too.
+find_package(Protobuf REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
+
+add_library(orient_server_lib
+  convert_stream_reactor.cc
+  describe.cc
+  log.cc
+  orient_service.cc
+  proto_convert.cc
+  status_mapping.cc
+  stream_registry.cc
+  work_queue.cc
+)
+add_library(orient::server ALIAS orient_server_lib)
+target_include_directories(orient_server_lib PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(orient_server_lib PRIVATE ORIENT_VERSION="${PROJECT_VERSION}")
+target_link_libraries(orient_server_lib
+  PUBLIC orient::core orient::proto gRPC::grpc++
+         absl::status absl::statusor absl::strings absl::str_format absl::span
+         absl::synchronization absl::time absl::flat_hash_set
+  PRIVATE orient::warnings)
+
+add_executable(orientd main.cc)
+target_link_libraries(orientd PRIVATE
+  orient_server_lib gRPC::grpc++_reflection absl::flags absl::flags_parse absl::flags_usage
+  orient::warnings)

@@ -1,0 +1,154 @@
+// orientd: the Orient gRPC server. Flags, health, reflection, the ServerBuilder chain and
+// signal handling; everything else is in orient_server_lib.
+//
+//   build/bin/orientd --listen=127.0.0.1:50051
+//   orientd listening on 127.0.0.1:50051        (stdout; logs go to stderr)
+//
+// SIGINT / SIGTERM: graceful shutdown. Health turns NOT_SERVING and no new call is accepted;
+// open streams go on being answered until their clients close them or --shutdown_grace passes;
+// then each remaining stream answers what it has read and ends with UNAVAILABLE, and orientd
+// exits 0. A second signal exits at once (status 1).
+#include <pthread.h>
+#include <signal.h>
+
+#include <algorithm>
+#include <chrono>
+#include <climits>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/grpcpp.h>
+#include <grpcpp/health_check_service_interface.h>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
+#include "absl/time/time.h"
+#include "server/log.h"
+#include "server/orient_service.h"
+#include "server/service_options.h"
+
+ABSL_FLAG(std::string, listen, "127.0.0.1:50051",
+          "Address to listen on, HOST:PORT. Loopback by default; 0.0.0.0:PORT to serve the "
+          "network. Port 0 picks a free port; the chosen address is printed on stdout.");
+ABSL_FLAG(int, max_batch, orient::server::ServiceOptions().max_batch,
+          "Most samples one request may hold.");
+ABSL_FLAG(int64_t, max_message_bytes, orient::server::ServiceOptions().max_message_bytes,
+          "Largest message received or sent, in bytes.");
+ABSL_FLAG(int, worker_threads, 0, "Threads converting batches; 0 means one per CPU.");
+ABSL_FLAG(absl::Duration, shutdown_grace, absl::Seconds(10),
+          "On SIGINT/SIGTERM, how long open streams are still served before they are ended "
+          "with UNAVAILABLE.");
+
+namespace {
+
+// "HOST:PORT" with the port replaced by the one actually bound (for --listen=HOST:0).
+std::string BoundAddress(const std::string& listen, int port) {
+  const std::string::size_type colon = listen.rfind(':');
+  const std::string host = colon == std::string::npos ? listen : listen.substr(0, colon);
+  return absl::StrCat(host, ":", port);
+}
+
+const char* SignalName(int sig) { return sig == SIGINT ? "SIGINT" : "SIGTERM"; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Block the shutdown signals before any thread exists: every thread inherits the mask, and
+  // only the sigwait below receives them, as a plain call (no async-signal handler).
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  absl::SetProgramUsageMessage("The Orient orientation-conversion gRPC server.");
+  absl::ParseCommandLine(argc, argv);
+
+  orient::server::ServiceOptions options;
+  options.max_batch = absl::GetFlag(FLAGS_max_batch);
+  options.max_message_bytes = absl::GetFlag(FLAGS_max_message_bytes);
+  const std::string listen = absl::GetFlag(FLAGS_listen);
+  const absl::Duration grace = absl::GetFlag(FLAGS_shutdown_grace);
+  int workers = absl::GetFlag(FLAGS_worker_threads);
+  if (options.max_batch < 1) {
+    std::fprintf(stderr, "orientd: --max_batch=%d must be at least 1\n", options.max_batch);
+    return 2;
+  }
+  if (options.max_message_bytes < 1024 || options.max_message_bytes > INT_MAX) {
+    std::fprintf(stderr, "orientd: --max_message_bytes=%lld must be in [1024, %d]\n",
+                 static_cast<long long>(options.max_message_bytes), INT_MAX);
+    return 2;
+  }
+  if (workers < 0) {
+    std::fprintf(stderr, "orientd: --worker_threads=%d must be 0 (one per CPU) or more\n",
+                 workers);
+    return 2;
+  }
+  if (workers == 0) workers = std::max(1u, std::thread::hardware_concurrency());
+  if (grace < absl::ZeroDuration()) {
+    std::fprintf(stderr, "orientd: --shutdown_grace must not be negative\n");
+    return 2;
+  }
+
+  orient::server::OrientService service(options, workers);
+
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  int port = 0;
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort(listen, grpc::InsecureServerCredentials(), &port)
+      .SetMaxReceiveMessageSize(static_cast<int>(options.max_message_bytes))
+      .SetMaxSendMessageSize(static_cast<int>(options.max_message_bytes))
+      .RegisterService(&service);
+  std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
+  if (server == nullptr || port == 0) {
+    std::fprintf(stderr, "orientd: cannot listen on %s\n", listen.c_str());
+    return 1;
+  }
+  grpc::HealthCheckServiceInterface* health = server->GetHealthCheckService();
+  health->SetServingStatus(true);
+  health->SetServingStatus(orient::v1::OrientService::service_full_name(), true);
+
+  const std::string address = BoundAddress(listen, port);
+  std::printf("orientd listening on %s\n", address.c_str());
+  std::fflush(stdout);
+  orient::server::Log("serving on %s (max_batch=%d max_message_bytes=%d worker_threads=%d "
+                      "shutdown_grace=%s)",
+                      address, options.max_batch, options.max_message_bytes, workers,
+                      absl::FormatDuration(grace));
+
+  int sig = 0;
+  sigwait(&signals, &sig);
+  const absl::Time grace_end = absl::Now() + grace;
+  orient::server::Log("%s: shutting down; open streams are served for up to %s",
+                      SignalName(sig), absl::FormatDuration(grace));
+  std::thread([signals] {
+    int again = 0;
+    sigwait(&signals, &again);
+    orient::server::Log("%s again: exiting now", SignalName(again));
+    std::_Exit(1);
+  }).detach();
+
+  health->SetServingStatus(false);
+  // Stops accepting calls and waits for those in flight; past the hard deadline it cancels
+  // them (a backstop: the streams are ended cleanly below before that).
+  std::thread shutdown([&server, grace_end] {
+    server->Shutdown(absl::ToChronoTime(grace_end + absl::Seconds(5)));
+  });
+  if (!service.WaitForStreams(grace_end)) {
+    const int n = service.StopStreams(absl::StatusCode::kUnavailable,
+                                      "orientd is shutting down; every request read was "
+                                      "answered; reconnect to continue");
+    orient::server::Log("grace over: ending %d open stream(s) with UNAVAILABLE", n);
+  }
+  shutdown.join();
+  server->Wait();
+  orient::server::Log("stopped");
+  return 0;
+}

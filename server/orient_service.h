@@ -1,0 +1,60 @@
+// OrientService: the orient.v1.OrientService handlers, on gRPC's callback API.
+//
+//   OrientService service(options, /*worker_threads=*/4);
+//   builder.RegisterService(&service);
+//   ...
+//   service.StopStreams(absl::StatusCode::kUnavailable, "shutting down");  // end of grace
+//
+// Each handler is a few lines: it hands the request to proto_convert.h (specs, batches) and the
+// core batch API, on the WorkQueue, and finishes with ToGrpcStatus. The stream is
+// ConvertStreamReactor. The service must outlive the grpc::Server it is registered with
+// (destroy it after Server::Wait returns).
+#ifndef ORIENT_SERVER_ORIENT_SERVICE_H_
+#define ORIENT_SERVER_ORIENT_SERVICE_H_
+
+#include <grpcpp/grpcpp.h>
+
+#include "absl/status/status.h"
+#include "absl/strings/string_view.h"
+#include "absl/time/time.h"
+#include "orient/v1/orient_service.grpc.pb.h"
+#include "server/service_options.h"
+#include "server/stream_registry.h"
+#include "server/work_queue.h"
+
+namespace orient::server {
+
+class OrientService final : public v1::OrientService::CallbackService {
+ public:
+  // `worker_threads`: threads converting batches (at least 1).
+  OrientService(const ServiceOptions& options, int worker_threads);
+
+  grpc::ServerUnaryReactor* Convert(grpc::CallbackServerContext* context,
+                                    const v1::ConvertRequest* request,
+                                    v1::ConvertResponse* response) override;
+  grpc::ServerBidiReactor<v1::ConvertStreamRequest, v1::ConvertStreamResponse>* ConvertStream(
+      grpc::CallbackServerContext* context) override;
+  grpc::ServerUnaryReactor* Describe(grpc::CallbackServerContext* context,
+                                     const v1::DescribeRequest* request,
+                                     v1::DescribeResponse* response) override;
+
+  // Waits until every stream has ended or `deadline` passes; true if none is open.
+  bool WaitForStreams(absl::Time deadline) { return streams_.WaitUntilEmpty(deadline); }
+  // Ends every open stream (ConvertStreamReactor::Stop); returns how many.
+  int StopStreams(absl::StatusCode code, absl::string_view message) {
+    return streams_.StopAll(code, message);
+  }
+  int open_streams() { return streams_.size(); }
+
+ private:
+  const ServiceOptions options_;
+  const v1::DescribeResponse describe_;  // built once
+  // Declared last, destroyed first: the queue's destructor runs the tasks still queued, which
+  // may touch the registry.
+  StreamRegistry streams_;
+  WorkQueue workers_;
+};
+
+}  // namespace orient::server
+
+#endif  // ORIENT_SERVER_ORIENT_SERVICE_H_

@@ -1,0 +1,78 @@
+// Proto ⇄ core: the one file where orient.v1 messages become core types and back.
+//
+//   ORIENT_ASSIGN_OR_RETURN(Converter c, ConverterFromProto(req.from(), req.to()));
+//   BatchConverter batches(options.max_batch);
+//   ORIENT_RETURN_IF_ERROR(batches.Convert(c, req.batch(), resp->mutable_result()));
+//
+// The handlers never parse a spec or touch a sample themselves: they call these.
+#ifndef ORIENT_SERVER_PROTO_CONVERT_H_
+#define ORIENT_SERVER_PROTO_CONVERT_H_
+
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "core/convert.h"
+#include "core/euler.h"
+#include "core/spec.h"
+#include "orient/v1/convert.pb.h"
+#include "orient/v1/spec.pb.h"
+
+namespace orient::server {
+
+// Returns the core spec of a wire spec: the text form through ParseSpec, the structured form
+// field by field and then ValidateSpec. Errors (kInvalidArgument) start with `field` ("from",
+// "to") and quote the offending word or name the offending field, e.g.
+// "from: unknown option 'degs' in spec 'euler:ZYX:degs'".
+absl::StatusOr<Spec> SpecFromProto(const v1::Spec& spec, absl::string_view field);
+
+// Returns the converter for two wire specs (errors as SpecFromProto, plus a frame on one
+// side only).
+absl::StatusOr<Converter> ConverterFromProto(const v1::Spec& from, const v1::Spec& to);
+
+// Fills `info` with the converter's canonical specs, widths and value names.
+void FillConversionInfo(const Converter& converter, v1::ConversionInfo* info);
+
+// The wire value of a core representation.
+v1::Representation RepresentationToProto(Representation r);
+// The wire axes and kind of a core Euler sequence.
+v1::EulerAxes EulerAxesToProto(const EulerSequence& sequence);
+v1::EulerKind EulerKindToProto(const EulerSequence& sequence);
+
+// The wire code of a core sample error.
+v1::SampleErrorCode SampleErrorCodeToProto(SampleError error);
+
+// True if the representation's outputs carry gimbal-lock flags (euler, ypr, rpy).
+bool HasGimbalFlags(Representation r);
+
+// Converts wire batches through the core batch API, reusing its buffers and the result's: after
+// the first few batches of a stream, a batch of good samples allocates nothing. One per stream
+// (not thread-safe).
+class BatchConverter {
+ public:
+  // `max_batch`: the most samples a batch may hold (--max_batch).
+  explicit BatchConverter(int max_batch) : max_batch_(max_batch) {}
+
+  // Clears `result` (keeping its capacity) and fills it with the conversion of `batch`: the
+  // values, the gimbal flags where they apply, an error per rejected sample and the timestamps
+  // echoed. Errors (kInvalidArgument), before any sample is converted: a value count that is
+  // not a multiple of the input width, a timestamp count other than the sample count, more
+  // than max_batch samples. Each message names the expected and given counts.
+  absl::Status Convert(const Converter& converter, const v1::SampleBatch& batch,
+                       v1::BatchResult* result);
+
+  // Samples and rejected samples over every Convert call (for the stream's log line).
+  int64_t samples() const { return samples_; }
+  int64_t errors() const { return errors_; }
+
+ private:
+  int max_batch_;
+  std::vector<SampleStatus> status_;  // one per sample, capacity kept between batches
+  int64_t samples_ = 0;
+  int64_t errors_ = 0;
+};
+
+}  // namespace orient::server
+
+#endif  // ORIENT_SERVER_PROTO_CONVERT_H_

@@ -1,0 +1,51 @@
+// StreamRegistry: the open ConvertStream reactors, so that shutdown can reach them.
+//
+//   registry.Add(reactor);           // in the reactor's constructor
+//   registry.Remove(reactor);        // in its OnDone, just before `delete this`
+//   registry.WaitUntilEmpty(deadline) || registry.StopAll(status);   // at shutdown
+//
+// Lifetime: a reactor stays registered, so alive, from its constructor until its OnDone takes
+// the registry lock to remove itself; StopAll calls into reactors under that lock, so a reactor
+// cannot be deleted while it is being stopped. Lock order: registry, then a reactor's own lock.
+#ifndef ORIENT_SERVER_STREAM_REGISTRY_H_
+#define ORIENT_SERVER_STREAM_REGISTRY_H_
+
+#include <cstdint>
+
+#include "absl/base/thread_annotations.h"
+#include "absl/container/flat_hash_set.h"
+#include "absl/status/status.h"
+#include "absl/strings/string_view.h"
+#include "absl/synchronization/mutex.h"
+#include "absl/time/time.h"
+
+namespace orient::server {
+
+class ConvertStreamReactor;
+
+class StreamRegistry {
+ public:
+  void Add(ConvertStreamReactor* reactor);
+  void Remove(ConvertStreamReactor* reactor);
+
+  // Returns a new stream id (1, 2, …) for the logs.
+  int64_t NextId();
+
+  // Waits until no stream is open or `deadline` passes; returns true if none is open.
+  bool WaitUntilEmpty(absl::Time deadline);
+
+  // Asks every open stream to stop reading, answer what it has read, and finish with `status`
+  // (see ConvertStreamReactor::Stop). Returns how many were asked. Does not wait.
+  int StopAll(absl::StatusCode code, absl::string_view message);
+
+  int size();
+
+ private:
+  absl::Mutex mu_;
+  absl::flat_hash_set<ConvertStreamReactor*> open_ ABSL_GUARDED_BY(mu_);
+  int64_t next_id_ ABSL_GUARDED_BY(mu_) = 0;
+};
+
+}  // namespace orient::server
+
+#endif  // ORIENT_SERVER_STREAM_REGISTRY_H_

@@ -1,0 +1,26 @@
+# Integration tests of orientd: a harness starts the real binary on a free loopback port.
+find_package(Protobuf REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
+
+add_library(orient_server_testing STATIC orientd_process.cc test_util.cc)
+target_include_directories(orient_server_testing PUBLIC ${PROJECT_SOURCE_DIR})
+# The binary under test, by path; built before the tests.
+target_compile_definitions(orient_server_testing PRIVATE ORIENTD_PATH="$<TARGET_FILE:orientd>")
+add_dependencies(orient_server_testing orientd)
+target_link_libraries(orient_server_testing
+  PUBLIC orient::core orient::proto gRPC::grpc++ GTest::gtest GTest::gmock
+         absl::status absl::statusor absl::strings absl::synchronization absl::time
+  PRIVATE orient::warnings)
+
+function(orient_server_test name)
+  add_executable(${name} ${name}.cc)
+  target_link_libraries(${name} PRIVATE orient_server_testing GTest::gtest_main orient::warnings)
+  # Each test starts its own orientd; bounded in time (no timing assertions).
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 180 LABELS server)
+endfunction()
+
+orient_server_test(convert_test)
+orient_server_test(convert_stream_test)
+orient_server_test(describe_test)
+orient_server_test(health_test)
+orient_server_test(shutdown_test)
