@@ -1,0 +1,48 @@
+"""Orient: convert 3-D orientations between representations and frames, through orientd.
+
+>>> import orient
+>>> with orient.Client("127.0.0.1:50051") as client:
+...     client.convert([[1, 0, 0, 0]], "quat@ned", "ypr:deg@ros")   # level, facing north
+array([[90.,  0.,  0.]])
+
+The public API: :class:`Client` (``convert``, ``stream``, ``describe``, ``health``), the result
+types :class:`StreamResult`, :class:`SampleError`, :class:`ConversionInfo`, :class:`Batch`,
+and the errors, all :class:`OrientError` carrying the gRPC status code and the server's
+message. Conventions: docs/conventions.md.
+"""
+
+from orient.client import Client
+from orient.errors import (
+    BadSamplesError,
+    CancelledError,
+    DataLossError,
+    DeadlineExceededError,
+    InternalError,
+    InvalidArgumentError,
+    NotFoundError,
+    OrientError,
+    ResourceExhaustedError,
+    UnavailableError,
+)
+from orient.results import Batch, ConversionInfo, SampleError, StreamResult
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Client",
+    "Batch",
+    "ConversionInfo",
+    "SampleError",
+    "StreamResult",
+    "OrientError",
+    "InvalidArgumentError",
+    "BadSamplesError",
+    "NotFoundError",
+    "DeadlineExceededError",
+    "UnavailableError",
+    "ResourceExhaustedError",
+    "CancelledError",
+    "DataLossError",
+    "InternalError",
+    "__version__",
+]

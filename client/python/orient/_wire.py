@@ -1,0 +1,119 @@
+"""numpy ⇄ orient.v1 messages: the one module where arrays become protobufs and back.
+
+A batch on the wire is N samples packed into one ``repeated double`` (sample after sample, k
+values each, in the spec's order); the client side holds them as an (N, k) float64 array.
+"""
+
+from __future__ import annotations
+
+from typing import List, Optional, Tuple
+
+import numpy as np
+
+from orient._proto import convert_pb2, spec_pb2
+from orient.errors import invalid_argument
+from orient.results import ConversionInfo, SampleError
+
+# The enum's names, e.g. SAMPLE_ERROR_CODE_NON_FINITE, from the generated descriptor.
+_SAMPLE_ERROR_NAMES = convert_pb2.SampleErrorCode
+
+
+def spec(text: str) -> spec_pb2.Spec:
+    """Returns the wire spec for a text spec such as ``"quat:xyzw@unity"``."""
+    if not isinstance(text, str) or not text:
+        raise invalid_argument(f"a spec must be a non-empty string, got {text!r}")
+    return spec_pb2.Spec(text=text)
+
+
+def as_samples(values: object, what: str = "values") -> Tuple[np.ndarray, bool]:
+    """Returns ``values`` as a C-contiguous (N, k) float64 array, and whether the input was a
+    single sample (1-D), which callers return as 1-D again.
+
+    Raises InvalidArgumentError for arrays of another rank or non-numeric content.
+    """
+    try:
+        array = np.asarray(values, dtype=np.float64)
+    except (TypeError, ValueError) as e:
+        raise invalid_argument(f"{what}: not an array of numbers ({e})") from None
+    single = array.ndim == 1
+    if single:
+        array = array.reshape(1, -1)
+    if array.ndim != 2:
+        raise invalid_argument(
+            f"{what}: expected shape (N, k) or (k,), got shape {array.shape}"
+        )
+    return np.ascontiguousarray(array), single
+
+
+def as_timestamps(timestamps: Optional[object], n: int) -> Optional[np.ndarray]:
+    """Returns the timestamps as an int64 array of n, or None. Raises InvalidArgumentError if
+    their count is not n."""
+    if timestamps is None:
+        return None
+    t = np.asarray(timestamps)
+    if t.ndim != 1 or t.shape[0] != n:
+        raise invalid_argument(
+            f"timestamps_ns: expected {n} timestamps (one per sample), got shape {t.shape}"
+        )
+    if not np.issubdtype(t.dtype, np.integer):
+        raise invalid_argument(
+            f"timestamps_ns: expected integers (nanoseconds), got dtype {t.dtype}"
+        )
+    return t.astype(np.int64, copy=False)
+
+
+def fill_batch(
+    batch: convert_pb2.SampleBatch, samples: np.ndarray, timestamps: Optional[np.ndarray]
+) -> None:
+    """Packs an (N, k) array (and N timestamps) into a SampleBatch."""
+    batch.values.extend(samples.ravel().tolist())
+    if timestamps is not None:
+        batch.timestamps_ns.extend(timestamps.tolist())
+
+
+def result_values(result: convert_pb2.BatchResult, m: int) -> np.ndarray:
+    """Returns the result's values as an (N, m) array (NaN rows for rejected samples)."""
+    n = result.sample_count
+    values = np.array(result.values, dtype=np.float64)
+    return values.reshape(n, m) if n else np.empty((0, m))
+
+
+def result_gimbal(result: convert_pb2.BatchResult) -> np.ndarray:
+    """Returns N gimbal-lock flags (all False when the output is not Euler angles)."""
+    if len(result.gimbal_lock):
+        return np.array(result.gimbal_lock, dtype=bool)
+    return np.zeros(result.sample_count, dtype=bool)
+
+
+def result_timestamps(result: convert_pb2.BatchResult) -> Optional[np.ndarray]:
+    """Returns the timestamps the batch carried, or None."""
+    if len(result.timestamps_ns):
+        return np.array(result.timestamps_ns, dtype=np.int64)
+    return None
+
+
+def sample_errors(result: convert_pb2.BatchResult, offset: int = 0) -> List[SampleError]:
+    """Returns the result's rejected samples, their indices shifted by ``offset``."""
+    return [
+        SampleError(index=offset + e.index, code=_error_name(e.code), message=e.message)
+        for e in result.errors
+    ]
+
+
+def _error_name(code: int) -> str:
+    try:
+        return _SAMPLE_ERROR_NAMES.Name(code)
+    except ValueError:  # a code newer than these stubs
+        return str(code)
+
+
+def conversion_info(info: convert_pb2.ConversionInfo) -> ConversionInfo:
+    """Returns the dataclass for a wire ConversionInfo."""
+    return ConversionInfo(
+        from_spec=getattr(info, "from"),
+        to_spec=info.to,
+        input_width=info.input_width,
+        output_width=info.output_width,
+        input_names=list(info.input_value_names),
+        output_names=list(info.output_value_names),
+    )

@@ -1,0 +1,332 @@
+"""The Orient client: convert orientations through an orientd server.
+
+>>> import orient
+>>> with orient.Client("127.0.0.1:50051", timeout=5) as client:
+...     client.convert([[1, 0, 0, 0]], "quat@ned", "ypr:deg@ros")
+array([[90.,  0.,  0.]])
+
+Specs are text, exactly as the docs and the CLI write them: ``REPR[:OPTION]...[@FRAME]``, e.g.
+``"quat"`` (w x y z), ``"quat:xyzw@unity"``, ``"euler:ZYX:deg@ned"``, ``"rpy:deg@ros"``,
+``"matrix:colmajor"``. An orientation is the rotation taking body coordinates to world
+coordinates (docs/conventions.md). The client never converts anything itself: every number
+comes from the server.
+"""
+
+from __future__ import annotations
+
+import collections
+import functools
+import pathlib
+import threading
+from typing import Any, Deque, Iterable, Iterator, List, Optional, Tuple, Type, Union
+
+import grpc
+import numpy as np
+from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
+from numpy.typing import ArrayLike
+
+from orient import _wire
+from orient._proto import convert_pb2, describe_pb2, orient_service_pb2_grpc
+from orient.errors import BadSamplesError, DataLossError, InternalError, from_rpc_error
+from orient.errors import invalid_argument
+from orient.results import Batch, SampleError, StreamResult
+
+__all__ = ["Client"]
+
+_HEALTH_CHECK = "/grpc.health.v1.Health/Check"
+
+
+class Client:
+    """A connection to one orientd server.
+
+    ``target`` is ``"HOST:PORT"`` (or any gRPC target, e.g. ``"dns:///orient:50051"``), reached
+    over an insecure channel. ``timeout`` is the deadline in seconds of each unary call
+    (:meth:`convert` chunk, :meth:`describe`, :meth:`health`); None means no deadline.
+    :meth:`convert` sends at most ``batch_size`` samples per call.
+
+    The client is a context manager; :meth:`close` closes the channel. It is safe to use from
+    several threads.
+    """
+
+    def __init__(
+        self,
+        target: str,
+        *,
+        timeout: Optional[float] = None,
+        batch_size: int = 4096,
+        max_message_bytes: int = 16 << 20,
+    ) -> None:
+        if batch_size < 1:
+            raise invalid_argument(f"batch_size={batch_size} must be at least 1")
+        self._target = target
+        self._timeout = timeout
+        self._batch_size = batch_size
+        self._channel = grpc.insecure_channel(
+            target,
+            options=[
+                ("grpc.max_send_message_length", max_message_bytes),
+                ("grpc.max_receive_message_length", max_message_bytes),
+            ],
+        )
+        self._stub = orient_service_pb2_grpc.OrientServiceStub(self._channel)
+
+    @property
+    def target(self) -> str:
+        """The server's address, as given."""
+        return self._target
+
+    def close(self) -> None:
+        """Closes the channel; open streams are cancelled."""
+        self._channel.close()
+
+    def __enter__(self) -> "Client":
+        return self
+
+    def __exit__(self, *exc_info: Any) -> None:
+        self.close()
+
+    def __repr__(self) -> str:
+        return f"orient.Client({self._target!r}, timeout={self._timeout!r})"
+
+    # Unary calls ---------------------------------------------------------------------------
+
+    def convert(
+        self,
+        values: ArrayLike,
+        from_spec: str,
+        to_spec: str,
+        *,
+        on_error: str = "raise",
+    ) -> np.ndarray:
+        """Converts samples from one spec to another.
+
+        ``values`` is array-like of shape (N, k), k the input spec's value count in its order
+        (4 for ``quat``, 3 for ``ypr``, 9 for ``matrix``, …), or a single sample of shape (k,).
+        Returns a float64 array of shape (N, m) (or (m,) for a single sample) in the output
+        spec's value order. Inputs larger than ``batch_size`` go as several calls.
+
+        Rejected samples (NaN, a zero quaternion, a matrix that is not a rotation, …): with
+        ``on_error="raise"`` (the default) a :class:`BadSamplesError` lists them all, with
+        their row indices, and carries the result; with ``on_error="nan"`` their rows are NaN.
+
+        Raises :class:`InvalidArgumentError` for a bad spec (the server's message names the
+        word) or values whose shape does not fit the spec, :class:`UnavailableError` when no
+        server answers, :class:`DeadlineExceededError` when ``timeout`` passes.
+        """
+        if on_error not in ("raise", "nan"):
+            raise invalid_argument(f"on_error={on_error!r} is not one of 'raise', 'nan'")
+        samples, single = _wire.as_samples(values)
+        n, k = samples.shape
+        request_from, request_to = _wire.spec(from_spec), _wire.spec(to_spec)
+        out: Optional[np.ndarray] = None
+        errors: List[SampleError] = []
+        start = 0
+        while True:
+            chunk = samples[start : start + self._batch_size]
+            request = convert_pb2.ConvertRequest(**{"from": request_from, "to": request_to})
+            _wire.fill_batch(request.batch, chunk, None)
+            response = self._unary(self._stub.Convert, request)
+            info = response.conversion
+            if out is None:
+                if k != info.input_width and (n > 0 or k != 0):
+                    raise invalid_argument(
+                        f"values have {k} columns, but spec '{getattr(info, 'from')}' takes "
+                        f"{info.input_width} ({' '.join(info.input_value_names)})"
+                    )
+                out = np.empty((n, info.output_width))
+            if response.result.sample_count != chunk.shape[0]:
+                raise DataLossError(
+                    grpc.StatusCode.DATA_LOSS,
+                    f"Convert answered {response.result.sample_count} samples for "
+                    f"{chunk.shape[0]} sent (rows {start} to {start + chunk.shape[0] - 1})",
+                )
+            out[start : start + chunk.shape[0]] = _wire.result_values(
+                response.result, info.output_width
+            )
+            errors.extend(_wire.sample_errors(response.result, offset=start))
+            start += chunk.shape[0]
+            if start >= n:
+                break
+        assert out is not None
+        if errors and on_error == "raise":
+            raise BadSamplesError(errors, out[0] if single else out)
+        return out[0] if single else out
+
+    def describe(self) -> describe_pb2.DescribeResponse:
+        """Returns what the server supports: every representation with its value names,
+        the Euler sequences, options, units, frame letters and presets (with their triads),
+        the server's limits and tolerances, and its version (an orient.v1 DescribeResponse)."""
+        return self._unary(self._stub.Describe, describe_pb2.DescribeRequest())
+
+    def health(self, service: str = "") -> str:
+        """Returns the server's serving status from grpc.health.v1, e.g. ``"SERVING"`` or
+        ``"NOT_SERVING"``; ``service`` is "" for the whole server or
+        ``"orient.v1.OrientService"``. Raises :class:`NotFoundError` for an unknown service,
+        :class:`UnavailableError` when no server answers."""
+        request_type, response_type = _health_messages()
+        check = self._channel.unary_unary(
+            _HEALTH_CHECK,
+            request_serializer=request_type.SerializeToString,
+            response_deserializer=response_type.FromString,
+        )
+        response = self._unary(check, request_type(service=service))
+        status = response_type.DESCRIPTOR.enum_types_by_name["ServingStatus"]
+        value = status.values_by_number.get(response.status)
+        return value.name if value is not None else str(response.status)
+
+    # The stream ----------------------------------------------------------------------------
+
+    def stream(
+        self,
+        batches: Iterable[Union[ArrayLike, Batch]],
+        from_spec: str,
+        to_spec: str,
+        *,
+        source_id: str = "",
+        timeout: Optional[float] = None,
+    ) -> Iterator[StreamResult]:
+        """Converts a stream of batches over one bidirectional ConvertStream call.
+
+        ``batches`` is any iterable (a list, or a generator following a live source) of
+        arrays of shape (n, k), or of :class:`Batch` objects to add timestamps or to change
+        the specs from that batch on. Yields one :class:`StreamResult` per batch, in order,
+        as the answers arrive: the values (n, m), the gimbal-lock flags, the per-sample
+        errors (a bad sample never ends the stream), the timestamps, and the conversion on
+        the first result and after a spec change.
+
+        Options: ``source_id`` (an id of the data's source, echoed back); ``timeout``, the
+        deadline in seconds of the whole stream (None: no deadline).
+
+        Nothing is lost silently: every result is checked to answer its batch, by sequence
+        number, in order, with one row per sample; a stream that ends early or answers out of
+        order raises :class:`DataLossError`. A bad spec raises :class:`InvalidArgumentError`
+        (the stream ends there); leaving the loop early cancels the stream.
+        """
+        pending: Deque[Tuple[int, int, int, bool]] = collections.deque()
+        lock = threading.Lock()
+        failure: List[BaseException] = []
+
+        def requests() -> Iterator[convert_pb2.ConvertStreamRequest]:
+            sequence = 0
+            try:
+                for item in batches:
+                    batch = item if isinstance(item, Batch) else Batch(item)
+                    samples, _ = _wire.as_samples(batch.values, f"batch {sequence + 1}")
+                    timestamps = _wire.as_timestamps(batch.timestamps_ns, samples.shape[0])
+                    sequence += 1
+                    request = convert_pb2.ConvertStreamRequest(sequence=sequence)
+                    # The first request sets the specs; a later one only changes them.
+                    new_from, new_to = batch.from_spec, batch.to_spec
+                    if sequence == 1:
+                        new_from, new_to = new_from or from_spec, new_to or to_spec
+                        if source_id:
+                            request.source_id = source_id
+                    if new_from:
+                        getattr(request, "from").CopyFrom(_wire.spec(new_from))
+                    if new_to:
+                        request.to.CopyFrom(_wire.spec(new_to))
+                    _wire.fill_batch(request.batch, samples, timestamps)
+                    with lock:
+                        pending.append(
+                            (sequence, samples.shape[0], samples.shape[1], bool(new_from or new_to))
+                        )
+                    yield request
+            except Exception as e:  # reported to the caller once the answers so far are in
+                failure.append(e)
+
+        call = self._stub.ConvertStream(requests(), timeout=timeout)
+        finished = False
+        try:
+            info = None
+            for response in _rpc_errors_raised(call):
+                with lock:
+                    expected = pending.popleft() if pending else None
+                if expected is None or response.sequence != expected[0]:
+                    raise DataLossError(
+                        grpc.StatusCode.DATA_LOSS,
+                        f"ConvertStream: got the answer to batch {response.sequence}, "
+                        + (
+                            f"but batch {expected[0]} is next and got none"
+                            if expected
+                            else "but every batch sent was already answered"
+                        ),
+                    )
+                sequence, n, k, sets_spec = expected
+                conversion = None
+                if response.HasField("conversion"):
+                    info = response.conversion
+                    conversion = _wire.conversion_info(info)
+                elif sets_spec or info is None:
+                    raise InternalError(
+                        grpc.StatusCode.INTERNAL,
+                        f"ConvertStream: the answer to batch {sequence} has no ConversionInfo "
+                        "although the batch set the specs",
+                    )
+                if n and k != info.input_width:
+                    raise invalid_argument(
+                        f"batch {sequence} has {k} columns, but spec "
+                        f"'{getattr(info, 'from')}' takes {info.input_width} "
+                        f"({' '.join(info.input_value_names)})"
+                    )
+                result = response.result
+                if result.sample_count != n or len(result.values) != n * info.output_width:
+                    raise DataLossError(
+                        grpc.StatusCode.DATA_LOSS,
+                        f"ConvertStream: the answer to batch {sequence} holds "
+                        f"{result.sample_count} samples ({len(result.values)} values) for {n} "
+                        "sent",
+                    )
+                yield StreamResult(
+                    sequence=sequence,
+                    values=_wire.result_values(result, info.output_width),
+                    gimbal_lock=_wire.result_gimbal(result),
+                    errors=_wire.sample_errors(result),
+                    timestamps_ns=_wire.result_timestamps(result),
+                    conversion=conversion,
+                    source_id=response.source_id,
+                )
+            finished = True
+        finally:
+            if not finished:
+                call.cancel()
+        if failure:
+            raise failure[0]
+        with lock:
+            if pending:
+                raise DataLossError(
+                    grpc.StatusCode.DATA_LOSS,
+                    f"ConvertStream: the stream ended with batches {pending[0][0]} to "
+                    f"{pending[-1][0]} ({sum(p[1] for p in pending)} samples) unanswered",
+                )
+
+    # Helpers -------------------------------------------------------------------------------
+
+    def _unary(self, method: Any, request: Any) -> Any:
+        try:
+            return method(request, timeout=self._timeout)
+        except grpc.RpcError as e:
+            raise from_rpc_error(e) from None
+
+
+def _rpc_errors_raised(call: Any) -> Iterator[Any]:
+    """Iterates a response stream, turning a failed call into its OrientError."""
+    try:
+        yield from call
+    except grpc.RpcError as e:
+        raise from_rpc_error(e) from None
+
+
+@functools.lru_cache(maxsize=None)
+def _health_messages() -> Tuple[Type[Any], Type[Any]]:
+    """The grpc.health.v1 request and response classes, built from the descriptor set that the
+    build puts beside the stubs, in a private pool (so that they never clash with
+    grpcio-health-checking's copy in the default pool)."""
+    data = (pathlib.Path(__file__).parent / "_proto" / "health.desc").read_bytes()
+    pool = descriptor_pool.DescriptorPool()
+    for file_proto in descriptor_pb2.FileDescriptorSet.FromString(data).file:
+        pool.Add(file_proto)
+    factory = message_factory.MessageFactory(pool)
+    return (
+        factory.GetPrototype(pool.FindMessageTypeByName("grpc.health.v1.HealthCheckRequest")),
+        factory.GetPrototype(pool.FindMessageTypeByName("grpc.health.v1.HealthCheckResponse")),
+    )
