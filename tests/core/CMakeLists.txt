@@ -8,4 +8,10 @@ function(orient_core_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-# orient_core_test(quaternion_test)  ... added as the tests land
+orient_core_test(quaternion_test)
+orient_core_test(rotation_matrix_test)
+orient_core_test(euler_test)
+orient_core_test(axis_angle_test)
+orient_core_test(frames_test)
+orient_core_test(spec_test)
+orient_core_test(convert_test)
