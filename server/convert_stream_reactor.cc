@@ -45,7 +45,7 @@ ConvertStreamReactor::ConvertStreamReactor(grpc::CallbackServerContext* context,
       id_(registry->NextId()),
       peer_(context->peer()),
       start_(absl::Now()),
-      batches_(options.max_batch) {
+      batches_(options) {
   registry_->Add(this);
   absl::MutexLock lock(&mu_);
   free_.reserve(kSlots);

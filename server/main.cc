@@ -96,6 +96,13 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  // The largest result: a full batch of matrices (9 doubles a sample) and a gimbal flag.
+  if (static_cast<int64_t>(options.max_batch) * (9 * 8 + 1) > options.max_message_bytes) {
+    orient::server::Log("warning: a full batch of %d matrices would exceed --max_message_bytes=%d;"
+                        " such batches get RESOURCE_EXHAUSTED",
+                        options.max_batch, options.max_message_bytes);
+  }
+
   orient::server::OrientService service(options, workers);
 
   grpc::EnableDefaultHealthCheckService(true);

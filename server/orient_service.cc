@@ -10,12 +10,12 @@ namespace orient::server {
 namespace {
 
 // The whole of a unary Convert, on a worker thread.
-absl::Status ConvertOnce(const v1::ConvertRequest& request, int max_batch,
+absl::Status ConvertOnce(const v1::ConvertRequest& request, const ServiceOptions& options,
                          v1::ConvertResponse* response) {
   absl::StatusOr<Converter> converter = ConverterFromProto(request.from(), request.to());
   if (!converter.ok()) return converter.status();
   FillConversionInfo(*converter, response->mutable_conversion());
-  BatchConverter batches(max_batch);
+  BatchConverter batches(options);
   absl::Status status = batches.Convert(*converter, request.batch(), response->mutable_result());
   if (!status.ok()) return status;
   response->set_source_id(request.source_id());
@@ -35,7 +35,7 @@ grpc::ServerUnaryReactor* OrientService::Convert(grpc::CallbackServerContext* co
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   // request, response and reactor live until Finish; the conversion runs off gRPC's threads.
   workers_.Post([this, request, response, reactor] {
-    reactor->Finish(ToGrpcStatus(ConvertOnce(*request, options_.max_batch, response)));
+    reactor->Finish(ToGrpcStatus(ConvertOnce(*request, options_, response)));
   });
   return reactor;
 }

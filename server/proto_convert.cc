@@ -336,7 +336,9 @@ absl::Status BatchConverter::Convert(const Converter& converter, const v1::Sampl
   result->set_sample_count(n);
   google::protobuf::RepeatedField<double>* out = result->mutable_values();
   out->Resize(n * m, 0.0);
-  status_.resize(n);
+  // Every status is written by ConvertBatch; starting from the default costs one pass and
+  // keeps a stale status from ever leaking into a later batch.
+  status_.assign(n, SampleStatus());
   ORIENT_RETURN_IF_ERROR(converter.ConvertBatch(
       absl::MakeConstSpan(batch.values().data(), value_count),
       absl::MakeSpan(out->mutable_data(), n * m), absl::MakeSpan(status_.data(), n)));
@@ -359,6 +361,14 @@ absl::Status BatchConverter::Convert(const Converter& converter, const v1::Sampl
   }
   *result->mutable_timestamps_ns() = batch.timestamps_ns();
   samples_ += n;
+  // The result can outgrow the request (quat in, matrix out). Leave 1 KiB for the envelope.
+  const int64_t bytes = static_cast<int64_t>(result->ByteSizeLong());
+  if (bytes + 1024 > max_result_bytes_) {
+    return absl::ResourceExhaustedError(absl::StrFormat(
+        "batch: the result of %d samples would be %d bytes, over this server's limit of %d "
+        "(--max_message_bytes); send smaller batches",
+        n, bytes, max_result_bytes_));
+  }
   return absl::OkStatus();
 }
 

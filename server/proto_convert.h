@@ -18,6 +18,7 @@
 #include "core/spec.h"
 #include "orient/v1/convert.pb.h"
 #include "orient/v1/spec.pb.h"
+#include "server/service_options.h"
 
 namespace orient::server {
 
@@ -51,14 +52,17 @@ bool HasGimbalFlags(Representation r);
 // (not thread-safe).
 class BatchConverter {
  public:
-  // `max_batch`: the most samples a batch may hold (--max_batch).
-  explicit BatchConverter(int max_batch) : max_batch_(max_batch) {}
+  // options.max_batch: the most samples a batch may hold; options.max_message_bytes: the
+  // largest result this server may send.
+  explicit BatchConverter(const ServiceOptions& options)
+      : max_batch_(options.max_batch), max_result_bytes_(options.max_message_bytes) {}
 
   // Clears `result` (keeping its capacity) and fills it with the conversion of `batch`: the
   // values, the gimbal flags where they apply, an error per rejected sample and the timestamps
   // echoed. Errors (kInvalidArgument), before any sample is converted: a value count that is
   // not a multiple of the input width, a timestamp count other than the sample count, more
-  // than max_batch samples. Each message names the expected and given counts.
+  // than max_batch samples. Each message names the expected and given counts. Afterwards,
+  // kResourceExhausted if the result would not fit in max_message_bytes (send smaller batches).
   absl::Status Convert(const Converter& converter, const v1::SampleBatch& batch,
                        v1::BatchResult* result);
 
@@ -68,6 +72,7 @@ class BatchConverter {
 
  private:
   int max_batch_;
+  int64_t max_result_bytes_;
   std::vector<SampleStatus> status_;  // one per sample, capacity kept between batches
   int64_t samples_ = 0;
   int64_t errors_ = 0;

@@ -12,11 +12,13 @@ target_link_libraries(orient_server_testing
          absl::status absl::statusor absl::strings absl::synchronization absl::time
   PRIVATE orient::warnings)
 
+# Targets are prefixed server_ (tests/core has its own convert_test).
 function(orient_server_test name)
-  add_executable(${name} ${name}.cc)
-  target_link_libraries(${name} PRIVATE orient_server_testing GTest::gtest_main orient::warnings)
+  add_executable(server_${name} ${name}.cc)
+  target_link_libraries(server_${name} PRIVATE
+    orient_server_testing GTest::gtest_main orient::warnings)
   # Each test starts its own orientd; bounded in time (no timing assertions).
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 180 LABELS server)
+  gtest_discover_tests(server_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 180 LABELS server)
 endfunction()
 
 orient_server_test(convert_test)
@@ -24,3 +26,9 @@ orient_server_test(convert_stream_test)
 orient_server_test(describe_test)
 orient_server_test(health_test)
 orient_server_test(shutdown_test)
+
+# The server library's pieces, without a running server.
+add_executable(server_lib_test server_lib_test.cc)
+target_link_libraries(server_lib_test PRIVATE
+  orient_server_lib orient_server_testing GTest::gtest_main orient::warnings)
+gtest_discover_tests(server_lib_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS server)
