@@ -55,8 +55,8 @@ TEST(AxisAngleToQuaternion, AgreesWithEigenAngleAxis) {
     for (double& c : axis) c *= scale;
     const double angle = rng.Uniform(-2 * M_PI, 2 * M_PI);
     const Quaternion q = Must(AxisAngle{axis, angle}.ToQuaternion());
-    ASSERT_TRUE(QuatNear(q, Eigen::Quaterniond(Eigen::AngleAxisd(angle, V(axis).normalized())),
-                         kOracleTol))
+    ASSERT_TRUE(
+        QuatNear(q, Eigen::Quaterniond(Eigen::AngleAxisd(angle, V(axis).normalized())), kOracleTol))
         << "axis " << Describe(axis) << " angle " << angle;
   }
 }
@@ -65,6 +65,16 @@ TEST(AxisAngleToQuaternion, NormalisesTheAxis) {
   const Quaternion q = Must(AxisAngle{{0, 0, 2}, M_PI / 2}.ToQuaternion());
   EXPECT_TRUE(QuatNear(q, Quaternion::FromUnitWxyzUnchecked(std::sqrt(0.5), 0, 0, std::sqrt(0.5)),
                        kOracleTol));
+}
+
+// "The axis need not be unit": any non-zero finite length, even one whose square under- or
+// overflows a double.
+TEST(AxisAngleToQuaternion, AcceptsAnyNonZeroFiniteAxisLength) {
+  const Eigen::Quaterniond about_x(Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitX()));
+  const Eigen::Quaterniond about_xy(Eigen::AngleAxisd(1.0, Eigen::Vector3d(1, 1, 0).normalized()));
+  EXPECT_TRUE(QuatNear(Must(AxisAngle{{1e-170, 0, 0}, 1.0}.ToQuaternion()), about_x, kOracleTol));
+  EXPECT_TRUE(
+      QuatNear(Must(AxisAngle{{1e300, 1e300, 0}, 1.0}.ToQuaternion()), about_xy, kOracleTol));
 }
 
 TEST(AxisAngleToQuaternion, ZeroAxisWithNonZeroAngleIsAnError) {
@@ -100,8 +110,8 @@ TEST(AxisAngleFromQuaternion, AgreesWithEigenAndIsInRange) {
     ASSERT_NEAR(Norm(a.axis), 1, kUnitTol) << Describe(a.axis);
     ASSERT_GE(a.angle, 0);
     ASSERT_LE(a.angle, M_PI);
-    ASSERT_TRUE(QuatNear(Eigen::Quaterniond(Eigen::AngleAxisd(a.angle, V(a.axis))), q,
-                         kRoundTripTol));
+    ASSERT_TRUE(
+        QuatNear(Eigen::Quaterniond(Eigen::AngleAxisd(a.angle, V(a.axis))), q, kRoundTripTol));
     const Eigen::AngleAxisd e(ToEigen(q));  // Eigen's angle is in [0, π] too
     ASSERT_NEAR(a.angle, e.angle(), kOracleTol);
     ASSERT_TRUE(ArrayNear(a.axis, {e.axis().x(), e.axis().y(), e.axis().z()}, kOracleTol));
@@ -210,8 +220,8 @@ TEST(RotationVectorFromQuaternion, IdentityIsZero) {
 }
 
 TEST(RotationVectorFromQuaternion, TinyRotationKeepsRelativeAccuracy) {
-  const Quaternion q = Quaternion::FromUnitWxyzUnchecked(std::cos(kTinyAngle / 2), 0,
-                                                         std::sin(kTinyAngle / 2), 0);
+  const Quaternion q =
+      Quaternion::FromUnitWxyzUnchecked(std::cos(kTinyAngle / 2), 0, std::sin(kTinyAngle / 2), 0);
   const RotationVector r = RotationVector::FromQuaternion(q);
   EXPECT_NEAR(r.v[1], kTinyAngle, kTinyAngle * kTinyRelativeTol);
   EXPECT_EQ(r.v[0], 0.0);
@@ -251,6 +261,15 @@ TEST(MrpToQuaternion, ShadowSetIsTheSameRotation) {
     const Mrp shadow{{-p.p[0] / n2, -p.p[1] / n2, -p.p[2] / n2}};
     ASSERT_TRUE(QuatNear(Must(shadow.ToQuaternion()), Must(p.ToQuaternion()), kRoundTripTol));
   }
+}
+
+// "Any finite p is valid": a very long p is a turn of nearly 2π, i.e. nearly the identity.
+TEST(MrpToQuaternion, AnyFiniteVectorIsValid) {
+  EXPECT_TRUE(QuatNear(Must(Mrp{{1e200, 0, 0}}.ToQuaternion()), Quaternion(), kOracleTol));
+  // 4·atan(1e10) = 2π − 4e-10: a rotation of 4e-10 rad about −x.
+  const Quaternion q = Must(Mrp{{1e10, 0, 0}}.ToQuaternion());
+  EXPECT_TRUE(QuatNear(q, Eigen::Quaterniond(Eigen::AngleAxisd(4e-10, -Eigen::Vector3d::UnitX())),
+                       kOracleTol));
 }
 
 TEST(MrpToQuaternion, ZeroIsIdentity) {

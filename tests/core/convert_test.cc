@@ -65,13 +65,31 @@ constexpr int kSamplesPerPair = 100;
 // pairs below mix them in).
 const std::vector<std::string>& OptionSpecs() {
   static const std::vector<std::string> kSpecs = {
-      "quat",          "quat:xyzw",          "quat:passive",     "quat:xyzw:passive",
-      "matrix",        "matrix:colmajor",    "matrix:orthonormalize",
-      "matrix:colmajor:orthonormalize:passive", "matrix:passive",
-      "axisangle",     "axisangle:deg",      "axisangle:passive", "rotvec",
-      "rotvec:deg",    "rotvec:deg:passive", "mrp",               "mrp:passive",
-      "ypr",           "ypr:deg",            "ypr:passive",      "rpy",
-      "rpy:deg",       "rpy:deg:passive",    "euler:ZXZ",        "euler:xyz:deg",
+      "quat",
+      "quat:xyzw",
+      "quat:passive",
+      "quat:xyzw:passive",
+      "matrix",
+      "matrix:colmajor",
+      "matrix:orthonormalize",
+      "matrix:colmajor:orthonormalize:passive",
+      "matrix:passive",
+      "axisangle",
+      "axisangle:deg",
+      "axisangle:passive",
+      "rotvec",
+      "rotvec:deg",
+      "rotvec:deg:passive",
+      "mrp",
+      "mrp:passive",
+      "ypr",
+      "ypr:deg",
+      "ypr:passive",
+      "rpy",
+      "rpy:deg",
+      "rpy:deg:passive",
+      "euler:ZXZ",
+      "euler:xyz:deg",
   };
   return kSpecs;
 }
@@ -94,12 +112,22 @@ Batch RunBatch(const Converter& c, const std::vector<double>& in) {
   return b;
 }
 
+// The values of one sample as an array (a failure if the count is wrong).
+template <size_t N>
+std::array<double, N> A(const std::vector<double>& v) {
+  std::array<double, N> a;
+  a.fill(kNaN);
+  EXPECT_EQ(v.size(), N);
+  for (size_t i = 0; i < N && i < v.size(); ++i) a[i] = v[i];
+  return a;
+}
+
 // The rotation the `to` values must mean for a sample whose rotation in `from` is q.
 Eigen::Quaterniond ExpectedInTo(const TestSpec& from, const TestSpec& to,
                                 const Eigen::Quaterniond& q) {
   if (from.frame.empty()) return q;
-  return Eigen::Quaterniond(FrameChangeOracle(MakeTestFrame(from.frame), MakeTestFrame(to.frame),
-                                              q.toRotationMatrix()));
+  return Eigen::Quaterniond(
+      FrameChangeOracle(MakeTestFrame(from.frame), MakeTestFrame(to.frame), q.toRotationMatrix()));
 }
 
 // Converts n random rotations from → to in one batch and checks every output against the
@@ -121,8 +149,8 @@ void CheckPair(const std::string& from, const std::string& to, int n, SeededRand
   for (int i = 0; i < n; ++i) {
     const double* out = &b.out[i * t.Count()];
     const std::vector<double> in_i(in.begin() + i * f.Count(), in.begin() + (i + 1) * f.Count());
-    ASSERT_TRUE(b.status[i].ok()) << "sample " << i << " rejected: "
-                                  << c->SampleToStatus(b.status[i]);
+    ASSERT_TRUE(b.status[i].ok()) << "sample " << i
+                                  << " rejected: " << c->SampleToStatus(b.status[i]);
     ASSERT_TRUE(QuatNear(Decode(t, out), ExpectedInTo(f, t, truth[i]), kRoundTripTol))
         << "sample " << i << ", input " << absl::StrJoin(in_i, " ");
     ASSERT_TRUE(IsCanonicalOutput(t, out)) << "sample " << i;
@@ -240,12 +268,12 @@ class ConvertEulerTest : public ::testing::TestWithParam<TestSequence> {
   }
 };
 
-INSTANTIATE_TEST_SUITE_P(
-    AllSequences, ConvertEulerTest, ::testing::ValuesIn(AllTestSequences()),
-    [](const ::testing::TestParamInfo<TestSequence>& param_info) {
-      return std::string(param_info.param.intrinsic ? "Intrinsic_" : "Extrinsic_") +
-             param_info.param.name;
-    });
+INSTANTIATE_TEST_SUITE_P(AllSequences, ConvertEulerTest, ::testing::ValuesIn(AllTestSequences()),
+                         [](const ::testing::TestParamInfo<TestSequence>& param_info) {
+                           return std::string(param_info.param.intrinsic ? "Intrinsic_"
+                                                                         : "Extrinsic_") +
+                                  param_info.param.name;
+                         });
 
 TEST_P(ConvertEulerTest, QuaternionRoundTripsInEveryUnitAndDirection) {
   SeededRandom rng(611);
@@ -285,8 +313,8 @@ TEST_P(ConvertEulerTest, GimbalLockIsFlaggedPerSample) {
     std::vector<Eigen::Quaterniond> truth;
     for (int i = 0; i < 100; ++i) {
       for (double off : {0.0, kNearSingularOffset}) {
-        const Eigen::Quaterniond q = EulerOracle(s, rng.Uniform(-M_PI, M_PI), a2 + inward * off,
-                                                 rng.Uniform(-M_PI, M_PI));
+        const Eigen::Quaterniond q =
+            EulerOracle(s, rng.Uniform(-M_PI, M_PI), a2 + inward * off, rng.Uniform(-M_PI, M_PI));
         truth.push_back(q);
         in.insert(in.end(), {q.w(), q.x(), q.y(), q.z()});
       }
@@ -323,6 +351,26 @@ TEST_P(ConvertEulerTest, GimbalLockIsReportedByConvertOneAndOnlyForEulerOutputs)
   EXPECT_FALSE(matrix->gimbal_lock);
 }
 
+// Eigen's eulerAngles as the oracle for matrix → euler: our angles and Eigen's (in its own
+// ranges) are the same rotation, and that rotation is the input matrix.
+TEST_P(ConvertEulerTest, MatrixToEulerAgreesWithEigenEulerAngles) {
+  const TestSequence& s = GetParam();
+  const Converter c = MustCreate("matrix", Spec());
+  SeededRandom rng(615);
+  for (int i = 0; i < kRandomSamples; ++i) {
+    const Eigen::Quaterniond q = ToEigen(rng.Rotation());
+    const Eigen::Matrix3d m = q.toRotationMatrix();
+    const std::array<double, 9> values = EigenToRowMajor(m);
+    absl::StatusOr<Converter::Sample> out = c.ConvertOne(values);
+    ASSERT_THAT(out, IsOk());
+    const std::array<double, 3> ours = A<3>(out->values);
+    const std::array<double, 3> eigen = testing::EigenEulerAngles(s, m);
+    ASSERT_TRUE(QuatNear(EulerOracle(s, ours), EulerOracle(s, eigen), kRoundTripTol))
+        << "ours " << Describe(ours) << ", Eigen's " << Describe(eigen);
+    ASSERT_TRUE(QuatNear(EulerOracle(s, ours), Eigen::Quaterniond(m), kRoundTripTol));
+  }
+}
+
 // --------------------------------- Meaning of each option ---------------------------------
 
 std::vector<double> MustConvertOne(const std::string& from, const std::string& to,
@@ -330,15 +378,6 @@ std::vector<double> MustConvertOne(const std::string& from, const std::string& t
   absl::StatusOr<Converter::Sample> s = MustCreate(from, to).ConvertOne(in);
   EXPECT_THAT(s, IsOk()) << from << " -> " << to;
   return s.ok() ? s->values : std::vector<double>(ParseTestSpec(to).Count(), kNaN);
-}
-
-template <size_t N>
-std::array<double, N> A(const std::vector<double>& v) {
-  std::array<double, N> a;
-  a.fill(kNaN);
-  EXPECT_EQ(v.size(), N);
-  for (size_t i = 0; i < N && i < v.size(); ++i) a[i] = v[i];
-  return a;
 }
 
 TEST(ConvertOptions, XyzwIsScalarLast) {
@@ -357,10 +396,10 @@ TEST(ConvertOptions, ColmajorIsTheTranspose) {
                         {0, 1, 0, -1, 0, 0, 0, 0, 1}, kElementTol));
   const double h = std::sqrt(0.5);
   EXPECT_TRUE(ArrayNear(A<4>(MustConvertOne("matrix", "quat", rz90)), {h, 0, 0, h}, kElementTol));
-  EXPECT_TRUE(ArrayNear(A<4>(MustConvertOne("matrix:colmajor", "quat", rz90)), {h, 0, 0, -h},
-                        kElementTol));
-  EXPECT_TRUE(ArrayNear(A<4>(MustConvertOne("matrix:rowmajor", "quat", rz90)), {h, 0, 0, h},
-                        kElementTol));
+  EXPECT_TRUE(
+      ArrayNear(A<4>(MustConvertOne("matrix:colmajor", "quat", rz90)), {h, 0, 0, -h}, kElementTol));
+  EXPECT_TRUE(
+      ArrayNear(A<4>(MustConvertOne("matrix:rowmajor", "quat", rz90)), {h, 0, 0, h}, kElementTol));
 }
 
 // passive is the inverse, Rᵀ (world-to-body).
@@ -373,8 +412,8 @@ TEST(ConvertOptions, PassiveIsTheInverse) {
     ASSERT_TRUE(ArrayNear(p, q.Conjugate().wxyz(), kElementTol)) << Describe(q);
   }
   const double h = std::sqrt(0.5);
-  EXPECT_TRUE(ArrayNear(A<3>(MustConvertOne("quat", "ypr:deg:passive", {h, 0, 0, h})),
-                        {-90, 0, 0}, kDegTol));
+  EXPECT_TRUE(ArrayNear(A<3>(MustConvertOne("quat", "ypr:deg:passive", {h, 0, 0, h})), {-90, 0, 0},
+                        kDegTol));
 }
 
 TEST(ConvertOptions, DegreesAreRadiansTimes180OverPi) {
@@ -387,15 +426,16 @@ TEST(ConvertOptions, DegreesAreRadiansTimes180OverPi) {
   }
   EXPECT_TRUE(ArrayNear(A<4>(MustConvertOne("axisangle:deg", "axisangle", {0, 0, 3, 90})),
                         {0, 0, 1, M_PI / 2}, kElementTol));
-  EXPECT_TRUE(ArrayNear(A<3>(MustConvertOne("rotvec:deg", "rotvec", {0, 90, 0})),
-                        {0, M_PI / 2, 0}, kElementTol));
+  EXPECT_TRUE(ArrayNear(A<3>(MustConvertOne("rotvec:deg", "rotvec", {0, 90, 0})), {0, M_PI / 2, 0},
+                        kElementTol));
 }
 
 // ypr is euler:ZYX; rpy is the same angles listed roll first, which is also extrinsic xyz.
 TEST(ConvertOptions, YprAndRpyAreAliasesOfZyx) {
   SeededRandom rng(623);
   for (int i = 0; i < kRandomSamples; ++i) {
-    const double yaw = rng.Uniform(-3, 3), pitch = rng.Uniform(-1.5, 1.5), roll = rng.Uniform(-3, 3);
+    const double yaw = rng.Uniform(-3, 3), pitch = rng.Uniform(-1.5, 1.5),
+                 roll = rng.Uniform(-3, 3);
     const std::vector<double> ypr = {yaw, pitch, roll}, rpy = {roll, pitch, yaw};
     ASSERT_TRUE(ArrayNear(A<3>(MustConvertOne("ypr", "euler:ZYX", ypr)), A<3>(ypr), kRoundTripTol));
     ASSERT_TRUE(ArrayNear(A<3>(MustConvertOne("rpy", "ypr", rpy)), A<3>(ypr), kRoundTripTol));
@@ -408,8 +448,8 @@ TEST(ConvertOptions, YprAndRpyAreAliasesOfZyx) {
 TEST(ConvertOptions, RpyMatchesTheSeedFormulaVector) {
   const std::array<double, 4> expected = {0.95154852464378847, 0.038134576474850149,
                                           0.18930785741199999, 0.23929833774473031};
-  EXPECT_TRUE(ArrayNear(A<4>(MustConvertOne("rpy:deg", "quat", {10, 20, 30})), expected,
-                        kElementTol));
+  EXPECT_TRUE(
+      ArrayNear(A<4>(MustConvertOne("rpy:deg", "quat", {10, 20, 30})), expected, kElementTol));
   const std::vector<double> q(expected.begin(), expected.end());
   EXPECT_TRUE(ArrayNear(A<3>(MustConvertOne("quat", "rpy:deg", q)), {10, 20, 30}, kDegTol));
   EXPECT_TRUE(ArrayNear(A<3>(MustConvertOne("quat", "ypr:deg", q)), {30, 20, 10}, kDegTol));
@@ -423,15 +463,13 @@ TEST(ConvertCanonical, HalfTurnQuaternionHasFirstNonZeroPositive) {
                         kElementTol));
   EXPECT_TRUE(ArrayNear(A<4>(MustConvertOne("matrix", "quat", {-1, 0, 0, 0, -1, 0, 0, 0, 1})),
                         {0, 0, 0, 1}, kElementTol));
-  EXPECT_TRUE(ArrayNear(A<4>(MustConvertOne("quat", "quat:xyzw", {-1, 0, 0, 0})), {0, 0, 0, 1},
-                        0));
+  EXPECT_TRUE(ArrayNear(A<4>(MustConvertOne("quat", "quat:xyzw", {-1, 0, 0, 0})), {0, 0, 0, 1}, 0));
 }
 
 TEST(ConvertCanonical, YawHalfTurnIsPlus180) {
-  for (const std::vector<double>& q : {std::vector<double>{0, 0, 0, 1},
-                                       std::vector<double>{0, 0, 0, -1},
-                                       std::vector<double>{-0.0, -0.0, 0.0, 1},
-                                       std::vector<double>{0.0, 0.0, -0.0, -1}}) {
+  for (const std::vector<double>& q :
+       {std::vector<double>{0, 0, 0, 1}, std::vector<double>{0, 0, 0, -1},
+        std::vector<double>{-0.0, -0.0, 0.0, 1}, std::vector<double>{0.0, 0.0, -0.0, -1}}) {
     SCOPED_TRACE(absl::StrJoin(q, " "));
     const std::array<double, 3> v = A<3>(MustConvertOne("quat", "ypr:deg", q));
     EXPECT_TRUE(ArrayNear(v, {180, 0, 0}, kDegTol)) << Describe(v);
@@ -498,13 +536,12 @@ void CheckBadSample(const BadSample& bad, SeededRandom& rng) {
   EXPECT_TRUE(QuatNear(Decode(t, &b.out[0]), before, kRoundTripTol)) << "sample before";
   EXPECT_TRUE(QuatNear(Decode(t, &b.out[8]), after, kRoundTripTol)) << "sample after";
 
-  EXPECT_EQ(b.status[1].error, bad.error)
-      << "got " << SampleErrorName(b.status[1].error) << ", expected "
-      << SampleErrorName(bad.error);
+  EXPECT_EQ(b.status[1].error, bad.error) << "got " << SampleErrorName(b.status[1].error)
+                                          << ", expected " << SampleErrorName(bad.error);
   for (int k = 4; k < 8; ++k) EXPECT_TRUE(std::isnan(b.out[k])) << "output " << k - 4;
-  EXPECT_THAT(c.SampleToStatus(b.status[1]),
-              StatusMatches(absl::StatusCode::kInvalidArgument,
-                            AllOf(bad.message, HasSubstr(bad.spec), HasSubstr(ValueOrder(bad.spec)))));
+  EXPECT_THAT(c.SampleToStatus(b.status[1]), StatusMatches(absl::StatusCode::kInvalidArgument,
+                                                           AllOf(bad.message, HasSubstr(bad.spec),
+                                                                 HasSubstr(ValueOrder(bad.spec)))));
   EXPECT_THAT(c.SampleToStatus(b.status[0]), IsOk());
 
   // ConvertOne reports the same error as a status.
@@ -575,12 +612,12 @@ TEST(ConvertInvalid, QuaternionNormBelowMinimumIsAnError) {
 }
 
 TEST(ConvertInvalid, QuaternionNormJustAboveMinimumIsNormalised) {
-  EXPECT_TRUE(ArrayNear(A<4>(MustConvertOne("quat", "quat", {1e-8, 0, 0, 0})), {1, 0, 0, 0},
+  EXPECT_TRUE(
+      ArrayNear(A<4>(MustConvertOne("quat", "quat", {1e-8, 0, 0, 0})), {1, 0, 0, 0}, kElementTol));
+  EXPECT_TRUE(ArrayNear(A<4>(MustConvertOne("quat", "quat", {0, 0, 6e-9, 8e-9})), {0, 0, 0.6, 0.8},
                         kElementTol));
-  EXPECT_TRUE(ArrayNear(A<4>(MustConvertOne("quat", "quat", {0, 0, 6e-9, 8e-9})),
-                        {0, 0, 0.6, 0.8}, kElementTol));
-  EXPECT_TRUE(ArrayNear(A<4>(MustConvertOne("quat", "quat", {-4, 0, 0, 0})), {1, 0, 0, 0},
-                        kElementTol));
+  EXPECT_TRUE(
+      ArrayNear(A<4>(MustConvertOne("quat", "quat", {-4, 0, 0, 0})), {1, 0, 0, 0}, kElementTol));
 }
 
 TEST(ConvertInvalid, MatrixNotOrthonormalIsAnErrorUnlessOrthonormalize) {
@@ -603,9 +640,9 @@ TEST(ConvertInvalid, MatrixNotOrthonormalIsAnErrorUnlessOrthonormalize) {
   EXPECT_TRUE(ArrayNear(A<4>(MustConvertOne("matrix:orthonormalize", "quat", stretched)),
                         {1, 0, 0, 0}, kElementTol));
   const Eigen::Matrix3d sheared_e = testing::RowMajorToEigen(A<9>(sheared));
-  EXPECT_TRUE(QuatNear(Decode(ParseTestSpec("quat"),
-                              MustConvertOne("matrix:orthonormalize", "quat", sheared)),
-                       Eigen::Quaterniond(testing::NearestRotation(sheared_e)), kRoundTripTol));
+  EXPECT_TRUE(QuatNear(
+      Decode(ParseTestSpec("quat"), MustConvertOne("matrix:orthonormalize", "quat", sheared)),
+      Eigen::Quaterniond(testing::NearestRotation(sheared_e)), kRoundTripTol));
 }
 
 TEST(ConvertInvalid, MatrixWithinToleranceIsAccepted) {
@@ -630,8 +667,10 @@ TEST(ConvertInvalid, MatrixReflectionIsAnErrorUnlessOrthonormalize) {
   EXPECT_NEAR(status[0].detail, -1, kElementTol) << "detail is the determinant";
 
   // A reflection with distinct singular values has a unique nearest rotation: accepted.
-  const Eigen::Matrix3d u = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
-  const Eigen::Matrix3d v = Eigen::AngleAxisd(-1.1, Eigen::Vector3d(-2, 1, 0.5).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d u =
+      Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d v =
+      Eigen::AngleAxisd(-1.1, Eigen::Vector3d(-2, 1, 0.5).normalized()).toRotationMatrix();
   const Eigen::Matrix3d a = u * Eigen::Vector3d(3, 2, -1).asDiagonal() * v.transpose();
   const std::array<double, 9> av = EigenToRowMajor(a);
   const std::vector<double> values(av.begin(), av.end());
@@ -642,9 +681,24 @@ TEST(ConvertInvalid, MatrixReflectionIsAnErrorUnlessOrthonormalize) {
     EXPECT_THAT(status[0].error, ::testing::AnyOf(SampleError::kMatrixNotOrthonormal,
                                                   SampleError::kMatrixReflection));
   }
-  EXPECT_TRUE(QuatNear(Decode(ParseTestSpec("quat"),
-                              MustConvertOne("matrix:orthonormalize", "quat", values)),
-                       Eigen::Quaterniond(Eigen::Matrix3d(u * v.transpose())), kRoundTripTol));
+  EXPECT_TRUE(QuatNear(
+      Decode(ParseTestSpec("quat"), MustConvertOne("matrix:orthonormalize", "quat", values)),
+      Eigen::Quaterniond(Eigen::Matrix3d(u * v.transpose())), kRoundTripTol));
+}
+
+// orthonormalize through the batch path: c·R gives R for any scale c > 0.
+TEST(ConvertInvalid, OrthonormalizeIgnoresScale) {
+  SeededRandom rng(638);
+  const Converter c = MustCreate("matrix:orthonormalize", "quat");
+  for (double scale : {1e-300, 1e-200, 1e-100, 1e-3, 1e3, 1e100, 1e200, 1e300}) {
+    const Quaternion q = rng.Rotation();
+    std::array<double, 9> m = EigenToRowMajor(ToEigen(q).toRotationMatrix());
+    for (double& v : m) v *= scale;
+    absl::StatusOr<Converter::Sample> s = c.ConvertOne(m);
+    ASSERT_THAT(s, IsOk()) << "scale " << scale;
+    EXPECT_TRUE(QuatNear(Decode(ParseTestSpec("quat"), s->values), ToEigen(q), kRoundTripTol))
+        << "scale " << scale;
+  }
 }
 
 // orthonormalize cannot choose when the nearest rotation is not unique.
@@ -686,7 +740,8 @@ TEST(ConvertInvalid, BadSamplesInALongBatchLeaveTheOthersCorrect) {
     in.insert(in.end(), v.begin(), v.end());
   }
   for (int i = 7; i < kRandomSamples; i += 13) in[4 * i + i % 4] = (i % 2) ? kNaN : -kInf;
-  for (int i = 11; i < kRandomSamples; i += 29) std::fill(in.begin() + 4 * i, in.begin() + 4 * i + 4, 0.0);
+  for (int i = 11; i < kRandomSamples; i += 29)
+    std::fill(in.begin() + 4 * i, in.begin() + 4 * i + 4, 0.0);
   const Batch b = RunBatch(c, in);
   for (int i = 0; i < kRandomSamples; ++i) {
     const bool zero = i >= 11 && (i - 11) % 29 == 0;
@@ -703,6 +758,82 @@ TEST(ConvertInvalid, BadSamplesInALongBatchLeaveTheOthersCorrect) {
   }
 }
 
+// --------------------------------- The two halves of ConvertBatch -----------------------
+
+TEST(ConvertHalves, ToQuaternionsThenFromQuaternionsIsConvertBatch) {
+  SeededRandom rng(641);
+  const std::pair<const char*, const char*> pairs[] = {
+      {"ypr:deg@ned", "matrix:passive@ros"},
+      {"quat:xyzw", "euler:zxz:deg"},
+      {"axisangle@NWU/FLU", "rpy:passive@NEU/FRU"},
+      {"mrp", "quat:xyzw:passive"},
+  };
+  for (const auto& [from, to] : pairs) {
+    SCOPED_TRACE(std::string(from) + " -> " + to);
+    const TestSpec f = ParseTestSpec(from), t = ParseTestSpec(to);
+    const Converter c = MustCreate(from, to);
+    const int n = 200;
+    std::vector<double> in;
+    std::vector<Eigen::Quaterniond> truth;
+    for (int i = 0; i < n; ++i) {
+      truth.push_back(ToEigen(rng.Rotation()));
+      const std::vector<double> v = Encode(f, truth.back(), rng);
+      in.insert(in.end(), v.begin(), v.end());
+    }
+    std::fill(in.begin() + f.Count() * 5, in.begin() + f.Count() * 6, kNaN);  // one bad sample
+    const Batch whole = RunBatch(c, in);
+
+    std::vector<double> q(4 * n), out(n * t.Count());
+    std::vector<SampleStatus> status(n);
+    ASSERT_THAT(c.ToQuaternions(in, absl::MakeSpan(q), absl::MakeSpan(status)), IsOk());
+    for (int i = 0; i < n; ++i) {
+      if (i == 5) {
+        EXPECT_EQ(status[i].error, SampleError::kNonFinite);
+        for (int k = 0; k < 4; ++k) EXPECT_TRUE(std::isnan(q[4 * i + k]));
+        continue;
+      }
+      ASSERT_TRUE(status[i].ok()) << i;
+      // The active rotation in `to`'s frame, before `to`'s passive.
+      TestSpec t_active = t;
+      t_active.passive = false;
+      const Eigen::Quaterniond expected = ExpectedInTo(f, t_active, truth[i]);
+      const Quaternion got =
+          Quaternion::FromUnitWxyzUnchecked(q[4 * i], q[4 * i + 1], q[4 * i + 2], q[4 * i + 3]);
+      ASSERT_NEAR(std::sqrt(got.Dot(got)), 1, testing::kUnitTol) << i;
+      ASSERT_TRUE(QuatNear(got, expected, kRoundTripTol)) << i;
+    }
+    ASSERT_THAT(c.FromQuaternions(q, absl::MakeSpan(out), absl::MakeSpan(status)), IsOk());
+    EXPECT_EQ(status[5].error, SampleError::kNonFinite) << "the error is kept";
+    for (int k = 0; k < t.Count(); ++k) EXPECT_TRUE(std::isnan(out[5 * t.Count() + k]));
+    for (int i = 0; i < n; ++i) {
+      if (i == 5) continue;
+      ASSERT_TRUE(status[i].ok()) << i;
+      EXPECT_EQ(status[i].gimbal_lock, whole.status[i].gimbal_lock) << i;
+      for (int k = 0; k < t.Count(); ++k) {
+        ASSERT_NEAR(out[i * t.Count() + k], whole.out[i * t.Count() + k], kElementTol)
+            << "sample " << i << " value " << k;
+      }
+    }
+  }
+}
+
+TEST(ConvertHalves, SizesAreChecked) {
+  const Converter c = MustCreate("ypr", "matrix");
+  const std::vector<double> in = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6};  // two samples
+  std::vector<double> q(8), short_q(4), out(18);
+  std::vector<SampleStatus> status(2);
+  EXPECT_THAT(c.ToQuaternions(in, absl::MakeSpan(short_q), absl::MakeSpan(status)),
+              StatusIs(absl::StatusCode::kInvalidArgument));
+  EXPECT_THAT(
+      c.ToQuaternions(std::vector<double>(5, 0.1), absl::MakeSpan(q), absl::MakeSpan(status)),
+      StatusIs(absl::StatusCode::kInvalidArgument));
+  ASSERT_THAT(c.ToQuaternions(in, absl::MakeSpan(q), absl::MakeSpan(status)), IsOk());
+  std::vector<double> short_out(9);
+  EXPECT_THAT(c.FromQuaternions(q, absl::MakeSpan(short_out), absl::MakeSpan(status)),
+              StatusIs(absl::StatusCode::kInvalidArgument));
+  EXPECT_THAT(c.FromQuaternions(q, absl::MakeSpan(out), absl::MakeSpan(status)), IsOk());
+}
+
 // --------------------------------- Batch sizes --------------------------------------------
 
 TEST(ConvertBatchSize, InputNotAMultipleOfWidthNamesBothCounts) {
@@ -710,9 +841,9 @@ TEST(ConvertBatchSize, InputNotAMultipleOfWidthNamesBothCounts) {
   std::vector<double> out(3);
   std::vector<SampleStatus> status(1);
   const std::vector<double> in(7, 0.5);
-  EXPECT_THAT(c.ConvertBatch(in, absl::MakeSpan(out), absl::MakeSpan(status)),
-              StatusMatches(absl::StatusCode::kInvalidArgument,
-                            AllOf(HasSubstr("4"), HasSubstr("7"))));
+  EXPECT_THAT(
+      c.ConvertBatch(in, absl::MakeSpan(out), absl::MakeSpan(status)),
+      StatusMatches(absl::StatusCode::kInvalidArgument, AllOf(HasSubstr("4"), HasSubstr("7"))));
 }
 
 TEST(ConvertBatchSize, WrongOutputOrStatusSizeIsAnError) {
@@ -735,12 +866,12 @@ TEST(ConvertBatchSize, EmptyBatchIsOk) {
 }
 
 TEST(ConvertOne, WrongCountNamesExpectedAndGiven) {
-  EXPECT_THAT(MustCreate("ypr", "quat").ConvertOne(std::vector<double>{1, 2, 3, 4, 5}),
-              StatusMatches(absl::StatusCode::kInvalidArgument,
-                            AllOf(HasSubstr("3"), HasSubstr("5"))));
-  EXPECT_THAT(MustCreate("matrix", "quat").ConvertOne(std::vector<double>{1, 0, 0, 0, 1, 0, 0}),
-              StatusMatches(absl::StatusCode::kInvalidArgument,
-                            AllOf(HasSubstr("9"), HasSubstr("7"))));
+  EXPECT_THAT(
+      MustCreate("ypr", "quat").ConvertOne(std::vector<double>{1, 2, 3, 4, 5}),
+      StatusMatches(absl::StatusCode::kInvalidArgument, AllOf(HasSubstr("3"), HasSubstr("5"))));
+  EXPECT_THAT(
+      MustCreate("matrix", "quat").ConvertOne(std::vector<double>{1, 0, 0, 0, 1, 0, 0}),
+      StatusMatches(absl::StatusCode::kInvalidArgument, AllOf(HasSubstr("9"), HasSubstr("7"))));
 }
 
 // --------------------------------- Names --------------------------------------------------
@@ -748,10 +879,10 @@ TEST(ConvertOne, WrongCountNamesExpectedAndGiven) {
 TEST(SampleErrorName, IsStableSnakeCaseAndDistinct) {
   EXPECT_EQ(SampleErrorName(SampleError::kNonFinite), "non_finite");
   std::set<std::string> names;
-  for (SampleError e : {SampleError::kNone, SampleError::kNonFinite,
-                        SampleError::kQuaternionNormTooSmall, SampleError::kMatrixNotOrthonormal,
-                        SampleError::kMatrixReflection, SampleError::kMatrixDegenerate,
-                        SampleError::kZeroAxis}) {
+  for (SampleError e :
+       {SampleError::kNone, SampleError::kNonFinite, SampleError::kQuaternionNormTooSmall,
+        SampleError::kMatrixNotOrthonormal, SampleError::kMatrixReflection,
+        SampleError::kMatrixDegenerate, SampleError::kZeroAxis}) {
     const std::string name(SampleErrorName(e));
     EXPECT_THAT(name, ::testing::MatchesRegex("[a-z]+(_[a-z]+)*"));
     names.insert(name);

@@ -85,9 +85,9 @@ TEST(EulerSequenceParse, UppercaseIsIntrinsicLowercaseExtrinsic) {
 }
 
 TEST(EulerSequenceParse, RejectsLetterOutsideXyzNamingSequenceAndLetter) {
-  EXPECT_THAT(EulerSequence::Parse("ZYQ"),
-              StatusMatches(absl::StatusCode::kInvalidArgument,
-                            AllOf(QuotesWord("ZYQ"), QuotesWord("Q"))));
+  EXPECT_THAT(
+      EulerSequence::Parse("ZYQ"),
+      StatusMatches(absl::StatusCode::kInvalidArgument, AllOf(QuotesWord("ZYQ"), QuotesWord("Q"))));
   EXPECT_THAT(EulerSequence::Parse("abc"), InvalidArgumentQuoting("abc"));
 }
 
@@ -146,9 +146,9 @@ TEST(GimbalLockTolerance, IsAtMostTheIssuesBand) {
 
 TEST(FromEuler, RejectsNaNAndInfinity) {
   const EulerSequence zyx = *EulerSequence::Parse("ZYX");
-  for (double bad : {std::numeric_limits<double>::quiet_NaN(),
-                     std::numeric_limits<double>::infinity(),
-                     -std::numeric_limits<double>::infinity()}) {
+  for (double bad :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+        -std::numeric_limits<double>::infinity()}) {
     EXPECT_THAT(FromEuler(zyx, bad, 0, 0), StatusIs(absl::StatusCode::kInvalidArgument));
     EXPECT_THAT(FromEuler(zyx, 0, bad, 0), StatusIs(absl::StatusCode::kInvalidArgument));
     EXPECT_THAT(FromEuler(zyx, 0, 0, bad), StatusIs(absl::StatusCode::kInvalidArgument));
@@ -215,12 +215,12 @@ class EulerSequenceTest : public ::testing::TestWithParam<SequenceCase> {
   }
 };
 
-INSTANTIATE_TEST_SUITE_P(
-    AllSequences, EulerSequenceTest, ::testing::ValuesIn(AllSequenceCases()),
-    [](const ::testing::TestParamInfo<SequenceCase>& param_info) {
-      return std::string(param_info.param.truth.intrinsic ? "Intrinsic_" : "Extrinsic_") +
-             param_info.param.truth.name;
-    });
+INSTANTIATE_TEST_SUITE_P(AllSequences, EulerSequenceTest, ::testing::ValuesIn(AllSequenceCases()),
+                         [](const ::testing::TestParamInfo<SequenceCase>& param_info) {
+                           return std::string(param_info.param.truth.intrinsic ? "Intrinsic_"
+                                                                               : "Extrinsic_") +
+                                  param_info.param.truth.name;
+                         });
 
 TEST_P(EulerSequenceTest, FromEulerAgreesWithAngleAxisProducts) {
   SeededRandom rng(301);
@@ -270,8 +270,8 @@ TEST_P(EulerSequenceTest, AgreesWithEigenEulerAnglesAsRotations) {
     ASSERT_TRUE(QuatNear(MustFromEuler(eigen_angles), q, kOracleTol))
         << "Eigen's angles " << Describe(eigen_angles);
     const EulerResult e = ToEuler(ToOrient(q), seq());
-    ASSERT_TRUE(QuatNear(EulerOracle(truth(), e.angles), EulerOracle(truth(), eigen_angles),
-                         kOracleTol))
+    ASSERT_TRUE(
+        QuatNear(EulerOracle(truth(), e.angles), EulerOracle(truth(), eigen_angles), kOracleTol))
         << "ours " << Describe(e.angles) << ", Eigen's " << Describe(eigen_angles);
   }
 }
@@ -307,8 +307,8 @@ TEST_P(EulerSequenceTest, GimbalLockSetsThirdAngleToZero) {
                                        rng.Uniform(-M_PI, M_PI)};
       for (const Quaternion& q : {ToOrient(EulerOracle(truth(), a)), MustFromEuler(a)}) {
         const EulerResult e = ToEuler(q, seq());
-        ASSERT_TRUE(e.gimbal_lock) << "not flagged: angles in " << Describe(a) << ", out "
-                                   << Describe(e.angles);
+        ASSERT_TRUE(e.gimbal_lock)
+            << "not flagged: angles in " << Describe(a) << ", out " << Describe(e.angles);
         ASSERT_EQ(e.angles[2], 0.0) << "angles in " << Describe(a);
         ASSERT_TRUE(InCanonicalRange(proper(), e.angles));
         ASSERT_NEAR(e.angles[1], singular, kGimbalLockTolerance);
@@ -362,8 +362,7 @@ TEST_P(EulerSequenceTest, NearGimbalLockRoundTripsToRounding) {
   for (double singular : SingularValues()) {
     SCOPED_TRACE(::testing::Message() << "middle angle " << singular);
     for (int i = 0; i < kLockSamples; ++i) {
-      const std::array<double, 3> a = {rng.Uniform(-M_PI, M_PI),
-                                       Off(singular, kNearSingularOffset),
+      const std::array<double, 3> a = {rng.Uniform(-M_PI, M_PI), Off(singular, kNearSingularOffset),
                                        rng.Uniform(-M_PI, M_PI)};
       for (const Quaternion& q : {ToOrient(EulerOracle(truth(), a)), MustFromEuler(a)}) {
         const EulerResult e = ToEuler(q, seq());
@@ -447,7 +446,8 @@ TEST(ToEuler, YawHalfTurnIsPlusPi) {
 TEST(ToEuler, PitchQuarterTurnLocksIntoYaw) {
   const EulerSequence zyx = *EulerSequence::Parse("ZYX");
   // Rz(0.3)·Ry(π/2)·Rx(0.2) = Rz(0.1)·Ry(π/2): yaw − roll goes into yaw.
-  const EulerResult e = ToEuler(ToOrient(EulerOracle(ParseTestSequence("ZYX"), 0.3, M_PI / 2, 0.2)), zyx);
+  const EulerResult e =
+      ToEuler(ToOrient(EulerOracle(ParseTestSequence("ZYX"), 0.3, M_PI / 2, 0.2)), zyx);
   EXPECT_TRUE(e.gimbal_lock);
   EXPECT_EQ(e.angles[2], 0.0);
   EXPECT_NEAR(e.angles[0], 0.1, kGimbalLockedRotationTol);
@@ -484,14 +484,14 @@ struct SeedVector {
 // Computed once from §6 with 17 significant digits (also scipy's
 // Rotation.from_euler("ZYX", [yaw, pitch, roll], degrees=True) up to sign).
 const SeedVector kSeedVectors[] = {
-    {{10, 20, 30}, {0.95154852464378847, 0.038134576474850149, 0.18930785741199999,
-                    0.23929833774473031}},
-    {{-45, 60, 135}, {0.12940952255126048, -0.55360317934095893, -0.1294095225512604,
-                      0.81242222444347978}},
-    {{170, -80, -170}, {0.64372388381475865, 0.010701662255269688, -0.76510816899075873,
-                        -0.010701662255269674}},
-    {{90, 45, -90}, {0.27059805007309856, 0.65328148243818829, -0.27059805007309834,
-                     -0.65328148243818829}},
+    {{10, 20, 30},
+     {0.95154852464378847, 0.038134576474850149, 0.18930785741199999, 0.23929833774473031}},
+    {{-45, 60, 135},
+     {0.12940952255126048, -0.55360317934095893, -0.1294095225512604, 0.81242222444347978}},
+    {{170, -80, -170},
+     {0.64372388381475865, 0.010701662255269688, -0.76510816899075873, -0.010701662255269674}},
+    {{90, 45, -90},
+     {0.27059805007309856, 0.65328148243818829, -0.27059805007309834, -0.65328148243818829}},
 };
 
 double Rad(double deg) { return deg * M_PI / 180; }
@@ -514,8 +514,8 @@ TEST(SeedFormula, ToEulerMatchesTestVectors) {
   const EulerSequence zyx = *EulerSequence::Parse("ZYX");
   for (const SeedVector& v : kSeedVectors) {
     SCOPED_TRACE(Describe(v.rpy_deg));
-    const EulerResult e = ToEuler(
-        Quaternion::FromUnitWxyzUnchecked(v.wxyz[0], v.wxyz[1], v.wxyz[2], v.wxyz[3]), zyx);
+    const EulerResult e =
+        ToEuler(Quaternion::FromUnitWxyzUnchecked(v.wxyz[0], v.wxyz[1], v.wxyz[2], v.wxyz[3]), zyx);
     EXPECT_NEAR(e.angles[0], Rad(v.rpy_deg[2]), kAngleTol);  // yaw
     EXPECT_NEAR(e.angles[1], Rad(v.rpy_deg[1]), kAngleTol);  // pitch
     EXPECT_NEAR(e.angles[2], Rad(v.rpy_deg[0]), kAngleTol);  // roll
@@ -531,8 +531,7 @@ TEST(SeedFormula, QuaternionDirectionAgreesOnRandomAngles) {
     const std::array<double, 4> f = SeedFormulaQuaternion(roll, pitch, yaw);
     absl::StatusOr<Quaternion> q = FromEuler(zyx, yaw, pitch, roll);
     ASSERT_THAT(q, IsOk());
-    ASSERT_TRUE(QuatNear(*q, Quaternion::FromUnitWxyzUnchecked(f[0], f[1], f[2], f[3]),
-                         kOracleTol))
+    ASSERT_TRUE(QuatNear(*q, Quaternion::FromUnitWxyzUnchecked(f[0], f[1], f[2], f[3]), kOracleTol))
         << "rpy " << roll << " " << pitch << " " << yaw;
   }
 }

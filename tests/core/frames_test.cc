@@ -250,7 +250,8 @@ TEST(FrameParse, RejectsWorldAndBodyOfDifferentHandedness) {
 }
 
 TEST(FrameFromTriads, BuildsTheFrame) {
-  absl::StatusOr<Frame> f = Frame::FromTriads(*Triad::Parse("NEU", true), *Triad::Parse("FRU", false));
+  absl::StatusOr<Frame> f =
+      Frame::FromTriads(*Triad::Parse("NEU", true), *Triad::Parse("FRU", false));
   ASSERT_THAT(f, IsOk());
   EXPECT_EQ(f->ToString(), "NEU/FRU");
 }
@@ -263,8 +264,8 @@ TEST(FrameChangeCreate, ChangesOfBasisMatchTheLetters) {
       SCOPED_TRACE(a + " -> " + b);
       const TestFrame fa = MakeTestFrame(a), fb = MakeTestFrame(b);
       const FrameChange c = MustCreateChange(a, b);
-      EXPECT_EQ(c.world_change(), ToSignedPermutation(TriadMatrix(fb.world).transpose() *
-                                                      TriadMatrix(fa.world)));
+      EXPECT_EQ(c.world_change(),
+                ToSignedPermutation(TriadMatrix(fb.world).transpose() * TriadMatrix(fa.world)));
       EXPECT_EQ(c.body_change(),
                 ToSignedPermutation(TriadMatrix(fb.body).transpose() * TriadMatrix(fa.body)));
     }
@@ -273,9 +274,9 @@ TEST(FrameChangeCreate, ChangesOfBasisMatchTheLetters) {
 
 TEST(FrameChangeCreate, SameAxesIsIdentity) {
   const std::pair<const char*, const char*> same[] = {
-      {"ros", "ros"},          {"ros", "ENU/FLU"},       {"ned", "NED/FRD"},
-      {"unity", "direct3d"},   {"NED/FRD", "FRD/FRD"},   {"ENU/FLU", "RFU/FLU"},
-      {"unreal", "NEU/FRU"},   {"ros_optical", "ENU/RDF"},
+      {"ros", "ros"},        {"ros", "ENU/FLU"},         {"ned", "NED/FRD"},
+      {"unity", "direct3d"}, {"NED/FRD", "FRD/FRD"},     {"ENU/FLU", "RFU/FLU"},
+      {"unreal", "NEU/FRU"}, {"ros_optical", "ENU/RDF"},
   };
   for (const auto& [a, b] : same) {
     const FrameChange c = MustCreateChange(a, b);
@@ -354,8 +355,8 @@ TEST(FrameChangeApply, RoundTripIsIdentity) {
 // CONVENTIONS.md §5: a vehicle level and facing north has the identity in ned; in ros it is
 // yaw +90°, written canonical (MAVROS writes it with w < 0).
 TEST(FrameWorkedCase, NedIdentityIsYaw90InRos) {
-  EXPECT_TRUE(ArrayNear(A<3>(MustConvert("quat@ned", "ypr:deg@ros", {1, 0, 0, 0})), {90, 0, 0},
-                        kDegTol));
+  EXPECT_TRUE(
+      ArrayNear(A<3>(MustConvert("quat@ned", "ypr:deg@ros", {1, 0, 0, 0})), {90, 0, 0}, kDegTol));
   const std::array<double, 4> q = A<4>(MustConvert("quat@ned", "quat@ros", {1, 0, 0, 0}));
   EXPECT_TRUE(ArrayNear(q, {std::sqrt(0.5), 0, 0, std::sqrt(0.5)}, kElementTol));
   EXPECT_TRUE(IsCanonicalUnitQuaternion(q));
@@ -371,9 +372,11 @@ TEST(FrameWorkedCase, NedIdentityIsYaw90InRos) {
 // east (1,0,0), x right = south (0,−1,0), y down (0,0,−1): the well-known optical rotation
 // (x, y, z, w) = (−½, ½, −½, ½).
 TEST(FrameWorkedCase, RosIdentityInRosOptical) {
-  const std::array<double, 9> got = A<9>(MustConvert("quat@ros", "matrix@ros_optical", {1, 0, 0, 0}));
+  const std::array<double, 9> got =
+      A<9>(MustConvert("quat@ros", "matrix@ros_optical", {1, 0, 0, 0}));
   EXPECT_TRUE(ArrayNear(got, MatrixFromBodyAxes({0, -1, 0}, {0, 0, -1}, {1, 0, 0}), kElementTol));
-  EXPECT_TRUE(ArrayNear(A<4>(MustConvert("quat@ros", "quat:xyzw@ros_optical", {1, 0, 0, 0})), {-0.5, 0.5, -0.5, 0.5}, kElementTol));
+  EXPECT_TRUE(ArrayNear(A<4>(MustConvert("quat@ros", "quat:xyzw@ros_optical", {1, 0, 0, 0})),
+                        {-0.5, 0.5, -0.5, 0.5}, kElementTol));
 }
 
 // Unity (EUN/RUF, left-handed, y up, z north). A ROS vehicle with the identity faces east,
@@ -383,14 +386,15 @@ TEST(FrameWorkedCase, RosIdentityInRosOptical) {
 TEST(FrameWorkedCase, RosIdentityIsYaw90AboutUpInUnity) {
   const std::array<double, 9> got = A<9>(MustConvert("quat@ros", "matrix@unity", {1, 0, 0, 0}));
   EXPECT_TRUE(ArrayNear(got, MatrixFromBodyAxes({0, 0, -1}, {0, 1, 0}, {1, 0, 0}), kElementTol));
-  EXPECT_TRUE(ArrayNear(A<4>(MustConvert("quat@ros", "quat:xyzw@unity", {1, 0, 0, 0})), {0, std::sqrt(0.5), 0, std::sqrt(0.5)},
-                           kElementTol));
+  EXPECT_TRUE(ArrayNear(A<4>(MustConvert("quat@ros", "quat:xyzw@unity", {1, 0, 0, 0})),
+                        {0, std::sqrt(0.5), 0, std::sqrt(0.5)}, kElementTol));
 }
 
 // The identity in Unity faces north (+z) with right = east; in ROS (ENU/FLU) that is
 // forward = north (0,1,0), left = west (−1,0,0), up (0,0,1): yaw +90°.
 TEST(FrameWorkedCase, UnityIdentityIsYaw90InRos) {
-  EXPECT_TRUE(ArrayNear(A<3>(MustConvert("quat@unity", "ypr:deg@ros", {1, 0, 0, 0})), {90, 0, 0}, kDegTol));
+  EXPECT_TRUE(
+      ArrayNear(A<3>(MustConvert("quat@unity", "ypr:deg@ros", {1, 0, 0, 0})), {90, 0, 0}, kDegTol));
 }
 
 // A ROS vehicle facing east, nose up 30° (pitch −30° about its left axis, REP 103). In
@@ -414,8 +418,10 @@ TEST(FrameWorkedCase, RosIdentityIsYaw90InUnreal) {
 // north in ned is forward (cos30, sin30, 0), right (−sin30, cos30, 0), up (0, 0, 1) in
 // Unreal, i.e. Rz(+30°): ypr 30 in both.
 TEST(FrameWorkedCase, NedHeadingIsTheSameYawInUnreal) {
-  EXPECT_TRUE(ArrayNear(A<4>(MustConvert("quat@ned", "quat@unreal", {1, 0, 0, 0})), {1, 0, 0, 0}, kElementTol));
-  EXPECT_TRUE(ArrayNear(A<3>(MustConvert("ypr:deg@ned", "ypr:deg@unreal", {30, 0, 0})), {30, 0, 0}, kDegTol));
+  EXPECT_TRUE(ArrayNear(A<4>(MustConvert("quat@ned", "quat@unreal", {1, 0, 0, 0})), {1, 0, 0, 0},
+                        kElementTol));
+  EXPECT_TRUE(ArrayNear(A<3>(MustConvert("ypr:deg@ned", "ypr:deg@unreal", {30, 0, 0})), {30, 0, 0},
+                        kDegTol));
 }
 
 // ROS nose up 30° facing east, in Unreal: forward = (0, cos30, sin30), right = (−1, 0, 0),
@@ -424,7 +430,8 @@ TEST(FrameWorkedCase, RosNoseUpInUnreal) {
   const double c = std::cos(M_PI / 6), s = std::sin(M_PI / 6);
   const std::array<double, 9> got = A<9>(MustConvert("ypr:deg@ros", "matrix@unreal", {0, -30, 0}));
   EXPECT_TRUE(ArrayNear(got, MatrixFromBodyAxes({0, c, s}, {-1, 0, 0}, {0, -s, c}), kElementTol));
-  EXPECT_TRUE(ArrayNear(A<3>(MustConvert("ypr:deg@ros", "ypr:deg@unreal", {0, -30, 0})), {90, -30, 0}, kDegTol));
+  EXPECT_TRUE(ArrayNear(A<3>(MustConvert("ypr:deg@ros", "ypr:deg@unreal", {0, -30, 0})),
+                        {90, -30, 0}, kDegTol));
 }
 
 // A handedness flip: NWU/FLU (right-handed) to NEU/FRU (its mirror in y). A left turn of
@@ -432,10 +439,12 @@ TEST(FrameWorkedCase, RosNoseUpInUnreal) {
 // right = (sin30, cos30, 0), up (0, 0, 1): Rz(−30°). A mirror flips the sign of yaw.
 TEST(FrameWorkedCase, HandednessFlipNegatesYaw) {
   const double c = std::cos(M_PI / 6), s = std::sin(M_PI / 6);
-  const std::array<double, 9> got = A<9>(MustConvert("ypr:deg@NWU/FLU", "matrix@NEU/FRU", {30, 0, 0}));
+  const std::array<double, 9> got =
+      A<9>(MustConvert("ypr:deg@NWU/FLU", "matrix@NEU/FRU", {30, 0, 0}));
   EXPECT_TRUE(ArrayNear(got, MatrixFromBodyAxes({c, -s, 0}, {s, c, 0}, {0, 0, 1}), kElementTol));
   EXPECT_TRUE(IsProperRotation(got));
-  EXPECT_TRUE(ArrayNear(A<3>(MustConvert("ypr:deg@NWU/FLU", "ypr:deg@NEU/FRU", {30, 0, 0})), {-30, 0, 0}, kDegTol));
+  EXPECT_TRUE(ArrayNear(A<3>(MustConvert("ypr:deg@NWU/FLU", "ypr:deg@NEU/FRU", {30, 0, 0})),
+                        {-30, 0, 0}, kDegTol));
 }
 
 // ---------------------------------- Every frame change is a proper rotation ---------------
@@ -491,8 +500,8 @@ TEST(FrameConversion, ExplicitTriadsMatchPresets) {
     for (const TestPreset& b : TestPresets()) {
       const std::string ta = std::string(a.world) + "/" + a.body;
       const std::string tb = std::string(b.world) + "/" + b.body;
-      absl::StatusOr<Converter> preset = Converter::Create(std::string("quat@") + a.name,
-                                                           std::string("quat@") + b.name);
+      absl::StatusOr<Converter> preset =
+          Converter::Create(std::string("quat@") + a.name, std::string("quat@") + b.name);
       absl::StatusOr<Converter> triads = Converter::Create("quat@" + ta, "quat@" + tb);
       ASSERT_THAT(preset, IsOk());
       ASSERT_THAT(triads, IsOk());
@@ -516,12 +525,10 @@ TEST(FrameConversion, CompassAliasesMeanForwardBackRightLeft) {
   for (const auto& [a, b] : same) {
     for (int i = 0; i < 50; ++i) {
       const Quaternion q = rng.Rotation().Canonical();
-      const std::vector<double> out =
-          MustConvert(std::string("quat@") + a, std::string("quat@") + b,
-                      {q.w(), q.x(), q.y(), q.z()});
+      const std::vector<double> out = MustConvert(
+          std::string("quat@") + a, std::string("quat@") + b, {q.w(), q.x(), q.y(), q.z()});
       ASSERT_EQ(out.size(), 4u);
-      ASSERT_TRUE(ArrayNear(A<4>(out), q.wxyz(), kElementTol))
-          << a << " -> " << b;
+      ASSERT_TRUE(ArrayNear(A<4>(out), q.wxyz(), kElementTol)) << a << " -> " << b;
     }
   }
 }

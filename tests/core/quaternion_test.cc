@@ -60,8 +60,8 @@ TEST(QuaternionFromWxyz, KeepsTheSignAsGiven) {
   EXPECT_EQ(q->w(), -1.0);
   absl::StatusOr<Quaternion> r = Quaternion::FromWxyz(-0.5, 0.5, -0.5, 0.5);
   ASSERT_THAT(r, IsOk());
-  EXPECT_TRUE(QuatComponentsNear(*r, Quaternion::FromUnitWxyzUnchecked(-0.5, 0.5, -0.5, 0.5),
-                                 kElementTol));
+  EXPECT_TRUE(
+      QuatComponentsNear(*r, Quaternion::FromUnitWxyzUnchecked(-0.5, 0.5, -0.5, 0.5), kElementTol));
 }
 
 TEST(QuaternionFromXyzw, TakesTheScalarLast) {
@@ -108,8 +108,8 @@ TEST(QuaternionFromWxyz, NormalisesSmallNormAboveMinimum) {
   EXPECT_TRUE(QuatComponentsNear(*q, Quaternion(), kElementTol));
   absl::StatusOr<Quaternion> r = Quaternion::FromWxyz(0, 6e-9, 0, -8e-9);
   ASSERT_THAT(r, IsOk());
-  EXPECT_TRUE(QuatComponentsNear(*r, Quaternion::FromUnitWxyzUnchecked(0, 0.6, 0, -0.8),
-                                 kElementTol));
+  EXPECT_TRUE(
+      QuatComponentsNear(*r, Quaternion::FromUnitWxyzUnchecked(0, 0.6, 0, -0.8), kElementTol));
 }
 
 // §4: "any other finite quaternion is normalised", including ones whose squared norm
@@ -117,14 +117,13 @@ TEST(QuaternionFromWxyz, NormalisesSmallNormAboveMinimum) {
 TEST(QuaternionFromWxyz, NormalisesLargeFiniteValues) {
   absl::StatusOr<Quaternion> q = Quaternion::FromWxyz(3e200, 0, 4e200, 0);
   ASSERT_THAT(q, IsOk());
-  EXPECT_TRUE(QuatComponentsNear(*q, Quaternion::FromUnitWxyzUnchecked(0.6, 0, 0.8, 0),
-                                 kElementTol));
+  EXPECT_TRUE(
+      QuatComponentsNear(*q, Quaternion::FromUnitWxyzUnchecked(0.6, 0, 0.8, 0), kElementTol));
 }
 
 TEST(QuaternionCanonical, FlipsNegativeScalar) {
   EXPECT_TRUE(QuatComponentsNear(Q(-1, 0, 0, 0).Canonical(), Q(1, 0, 0, 0), 0));
-  EXPECT_TRUE(
-      QuatComponentsNear(Q(-0.5, 0.5, -0.5, 0.5).Canonical(), Q(0.5, -0.5, 0.5, -0.5), 0));
+  EXPECT_TRUE(QuatComponentsNear(Q(-0.5, 0.5, -0.5, 0.5).Canonical(), Q(0.5, -0.5, 0.5, -0.5), 0));
 }
 
 TEST(QuaternionCanonical, KeepsPositiveScalar) {
@@ -167,9 +166,8 @@ TEST(QuaternionConjugate, IsTheInverse) {
   for (int i = 0; i < kRandomSamples; ++i) {
     const Quaternion q = rng.Rotation();
     ASSERT_TRUE(QuatNear(q * q.Conjugate(), Quaternion(), kOracleTol));
-    ASSERT_TRUE(QuatComponentsNear(q.Conjugate(),
-                                   Quaternion::FromUnitWxyzUnchecked(q.w(), -q.x(), -q.y(), -q.z()),
-                                   0));
+    ASSERT_TRUE(QuatComponentsNear(
+        q.Conjugate(), Quaternion::FromUnitWxyzUnchecked(q.w(), -q.x(), -q.y(), -q.z()), 0));
   }
 }
 
@@ -228,8 +226,8 @@ TEST(QuaternionRotate, AgreesWithEigen) {
 
 TEST(QuaternionDot, IsTheFourDimensionalDotProduct) {
   const Quaternion a = Q(1, 2, 3, 4), b = Q(-2, 1, 0.5, 3);
-  const double expected = (1 * -2 + 2 * 1 + 3 * 0.5 + 4 * 3) /
-                          (std::sqrt(30.0) * std::sqrt(4 + 1 + 0.25 + 9));
+  const double expected =
+      (1 * -2 + 2 * 1 + 3 * 0.5 + 4 * 3) / (std::sqrt(30.0) * std::sqrt(4 + 1 + 0.25 + 9));
   EXPECT_NEAR(a.Dot(b), expected, kElementTol);
 }
 

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -62,8 +63,8 @@ TEST(RotationMatrixFromQuaternion, AgreesWithEigen) {
   for (int i = 0; i < kRandomSamples; ++i) {
     const Quaternion q = rng.Rotation();
     const RotationMatrix m = RotationMatrix::FromQuaternion(q);
-    ASSERT_TRUE(ArrayNear(m.RowMajor(), EigenToRowMajor(ToEigen(q).toRotationMatrix()),
-                          kElementTol))
+    ASSERT_TRUE(
+        ArrayNear(m.RowMajor(), EigenToRowMajor(ToEigen(q).toRotationMatrix()), kElementTol))
         << "q = " << Describe(q);
     ASSERT_TRUE(IsProperRotation(m.RowMajor()));
   }
@@ -72,8 +73,8 @@ TEST(RotationMatrixFromQuaternion, AgreesWithEigen) {
 // v_world = M·v_body: a +90° turn about z has columns (0,1,0), (−1,0,0), (0,0,1).
 TEST(RotationMatrixFromQuaternion, QuarterTurnAboutZ) {
   const Quaternion q = Quaternion::FromUnitWxyzUnchecked(std::sqrt(0.5), 0, 0, std::sqrt(0.5));
-  EXPECT_TRUE(ArrayNear(RotationMatrix::FromQuaternion(q).RowMajor(),
-                        {0, -1, 0, 1, 0, 0, 0, 0, 1}, kElementTol));
+  EXPECT_TRUE(ArrayNear(RotationMatrix::FromQuaternion(q).RowMajor(), {0, -1, 0, 1, 0, 0, 0, 0, 1},
+                        kElementTol));
 }
 
 TEST(RotationMatrixToQuaternion, AgreesWithEigenAndIsCanonical) {
@@ -127,8 +128,8 @@ TEST(RotationMatrixToQuaternion, HalfTurnsAboutAxesAreExactAndCanonical) {
 }
 
 TEST(RotationMatrixFromRowMajor, ElementRowColumnIsValueThreeRowPlusColumn) {
-  const Eigen::Matrix3d e = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized())
-                                .toRotationMatrix();
+  const Eigen::Matrix3d e =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   const std::array<double, 9> values = EigenToRowMajor(e);
   absl::StatusOr<RotationMatrix> m = RotationMatrix::FromRowMajor(values);
   ASSERT_THAT(m, IsOk());
@@ -162,9 +163,9 @@ TEST(RotationMatrixFromRowMajor, RejectsWrongCount) {
 }
 
 TEST(RotationMatrixFromRowMajor, RejectsNaNAndInfinityInEveryPosition) {
-  for (double bad : {std::numeric_limits<double>::quiet_NaN(),
-                     std::numeric_limits<double>::infinity(),
-                     -std::numeric_limits<double>::infinity()}) {
+  for (double bad :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+        -std::numeric_limits<double>::infinity()}) {
     for (int i = 0; i < 9; ++i) {
       std::array<double, 9> v = {1, 0, 0, 0, 1, 0, 0, 0, 1};
       v[i] = bad;
@@ -230,7 +231,8 @@ TEST(RotationMatrixNearest, AgreesWithSvdOracle) {
     if (s[1] + det_sign * s[2] < kMinSingularGap) continue;  // ill-conditioned: skip
     ++checked;
     const std::array<double, 9> values = EigenToRowMajor(a);
-    absl::StatusOr<RotationMatrix> m = RotationMatrix::FromRowMajor(values, Orthonormalize::kNearest);
+    absl::StatusOr<RotationMatrix> m =
+        RotationMatrix::FromRowMajor(values, Orthonormalize::kNearest);
     ASSERT_THAT(m, IsOk()) << Describe(values);
     ASSERT_TRUE(IsProperRotation(m->RowMajor()));
     ASSERT_TRUE(ArrayNear(m->RowMajor(), EigenToRowMajor(NearestRotation(a)), kNearestRotationTol))
@@ -279,6 +281,38 @@ TEST(RotationMatrixNearest, RecoversRotationFromStretchedMatrix) {
     ASSERT_THAT(m, IsOk());
     ASSERT_TRUE(QuatNear(m->ToQuaternion(), q, kNearestRotationTol));
   }
+}
+
+// The nearest rotation of c·R (c > 0) is R, unique, whatever the scale (scipy's from_matrix
+// is scale-invariant too). Checks every scale and reports the first bad sample of each.
+void CheckNearestIgnoresScale(const std::vector<double>& scales, uint64_t seed) {
+  SeededRandom rng(seed);
+  for (double scale : scales) {
+    for (int i = 0; i < 50; ++i) {
+      const Quaternion q = rng.Rotation();
+      std::array<double, 9> m = RotationMatrix::FromQuaternion(q).RowMajor();
+      for (double& v : m) v *= scale;
+      absl::StatusOr<RotationMatrix> r = RotationMatrix::FromRowMajor(m, Orthonormalize::kNearest);
+      if (!r.ok()) {
+        ADD_FAILURE() << "scale " << scale << ": " << r.status() << " for q = " << Describe(q);
+        break;
+      }
+      const ::testing::AssertionResult near = QuatNear(r->ToQuaternion(), q, kNearestRotationTol);
+      if (!near) {
+        ADD_FAILURE() << "scale " << scale << ": " << near.message();
+        break;
+      }
+    }
+  }
+}
+
+TEST(RotationMatrixNearest, IgnoresModerateScale) {
+  CheckNearestIgnoresScale({1e-100, 1e-3, 0.5, 1e3, 1e100}, 213);
+}
+
+// A silent wrong answer here breaks §4 ("a clear error, never a silent guess").
+TEST(RotationMatrixNearest, IgnoresExtremeScale) {
+  CheckNearestIgnoresScale({1e-300, 1e-200, 1e200, 1e300}, 214);
 }
 
 TEST(RotationMatrixNearest, KeepsARotation) {

@@ -33,14 +33,22 @@ using ::testing::ElementsAreArray;
 
 Representation ToRepresentation(TestRep r) {
   switch (r) {
-    case TestRep::kQuat: return Representation::kQuaternion;
-    case TestRep::kEuler: return Representation::kEuler;
-    case TestRep::kYpr: return Representation::kYpr;
-    case TestRep::kRpy: return Representation::kRpy;
-    case TestRep::kMatrix: return Representation::kMatrix;
-    case TestRep::kAxisAngle: return Representation::kAxisAngle;
-    case TestRep::kRotvec: return Representation::kRotationVector;
-    case TestRep::kMrp: return Representation::kMrp;
+    case TestRep::kQuat:
+      return Representation::kQuaternion;
+    case TestRep::kEuler:
+      return Representation::kEuler;
+    case TestRep::kYpr:
+      return Representation::kYpr;
+    case TestRep::kRpy:
+      return Representation::kRpy;
+    case TestRep::kMatrix:
+      return Representation::kMatrix;
+    case TestRep::kAxisAngle:
+      return Representation::kAxisAngle;
+    case TestRep::kRotvec:
+      return Representation::kRotationVector;
+    case TestRep::kMrp:
+      return Representation::kMrp;
   }
   return Representation::kQuaternion;
 }
@@ -76,18 +84,22 @@ std::vector<std::vector<std::string>> OptionGroups(TestRep r) {
   const std::vector<std::string> unit = {"", "rad", "deg"};
   const std::vector<std::string> passive = {"", "passive"};
   switch (r) {
-    case TestRep::kQuat: return {{"", "wxyz", "xyzw"}, passive};
-    case TestRep::kMatrix: return {{"", "rowmajor", "colmajor"}, {"", "orthonormalize"}, passive};
-    case TestRep::kMrp: return {passive};
-    default: return {unit, passive};
+    case TestRep::kQuat:
+      return {{"", "wxyz", "xyzw"}, passive};
+    case TestRep::kMatrix:
+      return {{"", "rowmajor", "colmajor"}, {"", "orthonormalize"}, passive};
+    case TestRep::kMrp:
+      return {passive};
+    default:
+      return {unit, passive};
   }
 }
 
 // Every valid spec text: each representation (euler with all 24 sequences), each choice of
 // options in every order, each form of frame.
 std::vector<std::string> AllValidSpecTexts() {
-  const std::vector<std::string> frames = {"", "ned", "ros_optical", "unity", "NED/FRD",
-                                           "EUN/RUF", "SWU/BLU"};
+  const std::vector<std::string> frames = {"",        "ned",     "ros_optical", "unity",
+                                           "NED/FRD", "EUN/RUF", "SWU/BLU"};
   std::vector<std::string> heads = {"quat", "ypr", "rpy", "matrix", "axisangle", "rotvec", "mrp"};
   for (const TestSequence& s : AllTestSequences()) heads.push_back("euler:" + s.name);
   std::vector<std::string> out;
@@ -121,10 +133,14 @@ std::vector<std::string> AllValidSpecTexts() {
 
 TEST(ParseSpec, ReadsEachRepresentationWithDefaults) {
   const std::pair<const char*, Representation> cases[] = {
-      {"quat", Representation::kQuaternion},    {"euler:ZYX", Representation::kEuler},
-      {"ypr", Representation::kYpr},            {"rpy", Representation::kRpy},
-      {"matrix", Representation::kMatrix},      {"axisangle", Representation::kAxisAngle},
-      {"rotvec", Representation::kRotationVector}, {"mrp", Representation::kMrp},
+      {"quat", Representation::kQuaternion},
+      {"euler:ZYX", Representation::kEuler},
+      {"ypr", Representation::kYpr},
+      {"rpy", Representation::kRpy},
+      {"matrix", Representation::kMatrix},
+      {"axisangle", Representation::kAxisAngle},
+      {"rotvec", Representation::kRotationVector},
+      {"mrp", Representation::kMrp},
   };
   for (const auto& [text, rep] : cases) {
     SCOPED_TRACE(text);
@@ -219,8 +235,8 @@ TEST(ParseSpec, RejectsUnknownSequenceNamingIt) {
   for (const char* seq : {"ZYQ", "ZZX", "ZyX", "ZY", "XYZX", "abc"}) {
     EXPECT_THAT(ParseSpec(std::string("euler:") + seq), InvalidArgumentQuoting(seq)) << seq;
   }
-  EXPECT_THAT(ParseSpec("euler:ZYQ"), StatusMatches(absl::StatusCode::kInvalidArgument,
-                                                    QuotesWord("Q")));
+  EXPECT_THAT(ParseSpec("euler:ZYQ"),
+              StatusMatches(absl::StatusCode::kInvalidArgument, QuotesWord("Q")));
 }
 
 TEST(ParseSpec, RejectsEulerWithoutSequence) {
@@ -230,8 +246,9 @@ TEST(ParseSpec, RejectsEulerWithoutSequence) {
 
 TEST(ParseSpec, RejectsUnknownOptionNamingIt) {
   const std::pair<const char*, const char*> cases[] = {
-      {"quat:foo", "foo"},         {"ypr:degrees", "degrees"}, {"euler:ZYX:grad", "grad"},
-      {"matrix:transpose", "transpose"}, {"mrp:active", "active"}, {"rotvec:DEG", "DEG"},
+      {"quat:foo", "foo"},        {"ypr:degrees", "degrees"},
+      {"euler:ZYX:grad", "grad"}, {"matrix:transpose", "transpose"},
+      {"mrp:active", "active"},   {"rotvec:DEG", "DEG"},
   };
   for (const auto& [text, word] : cases) {
     EXPECT_THAT(ParseSpec(text), InvalidArgumentQuoting(word)) << text;
@@ -269,12 +286,22 @@ TEST(ParseSpec, RejectsConflictingOptionsNamingThem) {
 
 TEST(ParseSpec, RejectsOptionOnWrongRepresentationNamingIt) {
   const std::pair<const char*, const char*> cases[] = {
-      {"quat:deg", "deg"},        {"quat:rad", "rad"},           {"matrix:deg", "deg"},
-      {"mrp:deg", "deg"},         {"quat:colmajor", "colmajor"}, {"quat:rowmajor", "rowmajor"},
-      {"euler:ZYX:xyzw", "xyzw"}, {"ypr:wxyz", "wxyz"},          {"axisangle:xyzw", "xyzw"},
-      {"rotvec:colmajor", "colmajor"}, {"ypr:orthonormalize", "orthonormalize"},
-      {"quat:orthonormalize", "orthonormalize"}, {"quat:ZYX", "ZYX"}, {"ypr:ZYX", "ZYX"},
-      {"rpy:xyz", "xyz"},         {"matrix:ZXZ", "ZXZ"},
+      {"quat:deg", "deg"},
+      {"quat:rad", "rad"},
+      {"matrix:deg", "deg"},
+      {"mrp:deg", "deg"},
+      {"quat:colmajor", "colmajor"},
+      {"quat:rowmajor", "rowmajor"},
+      {"euler:ZYX:xyzw", "xyzw"},
+      {"ypr:wxyz", "wxyz"},
+      {"axisangle:xyzw", "xyzw"},
+      {"rotvec:colmajor", "colmajor"},
+      {"ypr:orthonormalize", "orthonormalize"},
+      {"quat:orthonormalize", "orthonormalize"},
+      {"quat:ZYX", "ZYX"},
+      {"ypr:ZYX", "ZYX"},
+      {"rpy:xyz", "xyz"},
+      {"matrix:ZXZ", "ZXZ"},
   };
   for (const auto& [text, word] : cases) {
     EXPECT_THAT(ParseSpec(text), InvalidArgumentQuoting(word)) << text;
@@ -282,7 +309,8 @@ TEST(ParseSpec, RejectsOptionOnWrongRepresentationNamingIt) {
 }
 
 TEST(ParseSpec, RejectsEmptyWords) {
-  for (const char* bad : {"quat:", "quat::xyzw", "ypr:deg:", "quat@", "@ned", ":deg", "quat@@ned"}) {
+  for (const char* bad :
+       {"quat:", "quat::xyzw", "ypr:deg:", "quat@", "@ned", ":deg", "quat@@ned"}) {
     EXPECT_THAT(ParseSpec(bad), StatusIs(absl::StatusCode::kInvalidArgument)) << bad;
   }
 }
@@ -383,8 +411,8 @@ TEST(HasAngle, IsTrueExactlyForAngleRepresentations) {
 
 TEST(ValueCount, MatchesTheContractTable) {
   const std::pair<const char*, int> cases[] = {
-      {"quat", 4},   {"quat:xyzw", 4}, {"euler:zxz", 3}, {"ypr", 3},      {"rpy:deg", 3},
-      {"matrix", 9}, {"axisangle", 4}, {"rotvec", 3},    {"mrp", 3},      {"matrix:colmajor@ros", 9},
+      {"quat", 4},   {"quat:xyzw", 4}, {"euler:zxz", 3}, {"ypr", 3}, {"rpy:deg", 3},
+      {"matrix", 9}, {"axisangle", 4}, {"rotvec", 3},    {"mrp", 3}, {"matrix:colmajor@ros", 9},
   };
   for (const auto& [text, count] : cases) EXPECT_EQ(ValueCount(Valid(text)), count) << text;
 }

@@ -66,7 +66,7 @@ inline constexpr double kMiddleAngleTol = 1e-12;
 inline constexpr double kGimbalLockedRotationTol = kGimbalLockTolerance + kRoundTripTol;
 
 // Distances from a singular middle angle (rad) used by the gimbal-lock tests.
-inline constexpr double kNearSingularOffset = 1e-6;   // must not lock; round trip 1e-12
+inline constexpr double kNearSingularOffset = 1e-6;     // must not lock; round trip 1e-12
 inline constexpr double kJustOutsideBandOffset = 1e-8;  // 100 × the band: must not lock
 inline constexpr double kInsideBandOffset = kGimbalLockTolerance / 10;  // must lock
 
@@ -170,14 +170,14 @@ inline ::testing::PolymorphicMatcher<internal::StatusIsImpl> InvalidArgumentQuot
 
 // "(w, x, y, z) = (…)" with 17 significant digits, computed here (not by the code under test).
 inline std::string Describe(const Quaternion& q) {
-  return absl::StrFormat("(w, x, y, z) = (%.17g, %.17g, %.17g, %.17g)", q.w(), q.x(), q.y(),
-                         q.z());
+  return absl::StrFormat("(w, x, y, z) = (%.17g, %.17g, %.17g, %.17g)", q.w(), q.x(), q.y(), q.z());
 }
 
 template <size_t N>
 std::string Describe(const std::array<double, N>& a) {
   std::string out = "(";
-  for (size_t i = 0; i < N; ++i) absl::StrAppend(&out, i ? ", " : "", absl::StrFormat("%.17g", a[i]));
+  for (size_t i = 0; i < N; ++i)
+    absl::StrAppend(&out, i ? ", " : "", absl::StrFormat("%.17g", a[i]));
   return out + ")";
 }
 
@@ -204,13 +204,12 @@ inline double RotationAngleBetween(const Quaternion& a, const Quaternion& b) {
 }
 
 // Succeeds when a and b are the same rotation to `tol` rad (q and −q are equal); prints both.
-inline ::testing::AssertionResult QuatNear(const Quaternion& a, const Quaternion& b,
-                                           double tol) {
+inline ::testing::AssertionResult QuatNear(const Quaternion& a, const Quaternion& b, double tol) {
   const double angle = RotationAngleBetween(a, b);
   if (angle <= tol) return ::testing::AssertionSuccess();
   return ::testing::AssertionFailure()
-         << "rotations differ by " << absl::StrFormat("%.6g", angle) << " rad (tolerance "
-         << tol << ")\n  a = " << Describe(a) << "\n  b = " << Describe(b);
+         << "rotations differ by " << absl::StrFormat("%.6g", angle) << " rad (tolerance " << tol
+         << ")\n  a = " << Describe(a) << "\n  b = " << Describe(b);
 }
 
 // Succeeds when q and expected have the same four components to `tol` (the sign matters).
@@ -221,9 +220,9 @@ inline ::testing::AssertionResult QuatComponentsNear(const Quaternion& q,
   for (int i = 0; i < 4; ++i) {
     if (!(std::abs(a[i] - b[i]) <= tol)) {
       return ::testing::AssertionFailure()
-             << "component " << "wxyz"[i] << " differs by " << std::abs(a[i] - b[i])
-             << " (tolerance " << tol << ")\n  got      " << Describe(q)
-             << "\n  expected " << Describe(expected);
+             << "component "
+             << "wxyz"[i] << " differs by " << std::abs(a[i] - b[i]) << " (tolerance " << tol
+             << ")\n  got      " << Describe(q) << "\n  expected " << Describe(expected);
     }
   }
   return ::testing::AssertionSuccess();
@@ -232,8 +231,8 @@ inline ::testing::AssertionResult QuatComponentsNear(const Quaternion& q,
 // Succeeds when q is unit to kUnitTol and follows the canonical sign of CONVENTIONS.md §3:
 // w ≥ 0, and where w = 0 the first non-zero of x, y, z is positive.
 inline ::testing::AssertionResult IsCanonicalUnitQuaternion(const std::array<double, 4>& wxyz) {
-  const double n = std::sqrt(wxyz[0] * wxyz[0] + wxyz[1] * wxyz[1] + wxyz[2] * wxyz[2] +
-                             wxyz[3] * wxyz[3]);
+  const double n =
+      std::sqrt(wxyz[0] * wxyz[0] + wxyz[1] * wxyz[1] + wxyz[2] * wxyz[2] + wxyz[3] * wxyz[3]);
   if (!(std::abs(n - 1) <= kUnitTol)) {
     return ::testing::AssertionFailure() << "quaternion (w, x, y, z) = " << Describe(wxyz)
                                          << " has norm " << absl::StrFormat("%.17g", n);
@@ -284,13 +283,13 @@ inline ::testing::AssertionResult IsProperRotation(const std::array<double, 9>& 
 
 // Succeeds when every element of a and b agrees to `tol`.
 template <size_t N>
-::testing::AssertionResult ArrayNear(const std::array<double, N>& a,
-                                     const std::array<double, N>& b, double tol) {
+::testing::AssertionResult ArrayNear(const std::array<double, N>& a, const std::array<double, N>& b,
+                                     double tol) {
   for (size_t i = 0; i < N; ++i) {
     if (!(std::abs(a[i] - b[i]) <= tol)) {
       return ::testing::AssertionFailure()
-             << "element " << i << " differs by " << std::abs(a[i] - b[i]) << " (tolerance "
-             << tol << ")\n  got      " << Describe(a) << "\n  expected " << Describe(b);
+             << "element " << i << " differs by " << std::abs(a[i] - b[i]) << " (tolerance " << tol
+             << ")\n  got      " << Describe(a) << "\n  expected " << Describe(b);
     }
   }
   return ::testing::AssertionSuccess();
@@ -307,9 +306,8 @@ inline double WrappedDifference(double a, double b) {
 inline ::testing::AssertionResult AngleNear(double a, double b, double tol) {
   const double d = std::abs(WrappedDifference(a, b));
   if (d <= tol) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure()
-         << absl::StrFormat("angles %.17g and %.17g differ by %.6g rad modulo 2π (tolerance %g)",
-                            a, b, d, tol);
+  return ::testing::AssertionFailure() << absl::StrFormat(
+             "angles %.17g and %.17g differ by %.6g rad modulo 2π (tolerance %g)", a, b, d, tol);
 }
 
 }  // namespace orient::testing

@@ -64,8 +64,8 @@ inline ::testing::AssertionResult QuatNear(const Quaternion& a, const Eigen::Qua
                                            double tol) {
   return QuatNear(a, ToOrient(b), tol);
 }
-inline ::testing::AssertionResult QuatNear(const Eigen::Quaterniond& a,
-                                           const Eigen::Quaterniond& b, double tol) {
+inline ::testing::AssertionResult QuatNear(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b,
+                                           double tol) {
   return QuatNear(ToOrient(a), ToOrient(b), tol);
 }
 
@@ -177,12 +177,22 @@ inline ::testing::AssertionResult InCanonicalRange(bool proper, const std::array
 // N S E W are F B R L.
 inline Eigen::Vector3d DirectionVector(char letter) {
   switch (letter) {
-    case 'F': case 'N': return {1, 0, 0};
-    case 'B': case 'S': return {-1, 0, 0};
-    case 'L': case 'W': return {0, 1, 0};
-    case 'R': case 'E': return {0, -1, 0};
-    case 'U': return {0, 0, 1};
-    case 'D': return {0, 0, -1};
+    case 'F':
+    case 'N':
+      return {1, 0, 0};
+    case 'B':
+    case 'S':
+      return {-1, 0, 0};
+    case 'L':
+    case 'W':
+      return {0, 1, 0};
+    case 'R':
+    case 'E':
+      return {0, -1, 0};
+    case 'U':
+      return {0, 0, 1};
+    case 'D':
+      return {0, 0, -1};
   }
   ADD_FAILURE() << "test bug: direction letter '" << letter << "'";
   return {0, 0, 0};
@@ -210,8 +220,8 @@ struct TestPreset {
 // The preset table of CONVENTIONS.md §5, in its order.
 inline const std::vector<TestPreset>& TestPresets() {
   static const std::vector<TestPreset> kPresets = {
-      {"ros", "ENU", "FLU"},    {"ned", "NED", "FRD"},    {"ros_optical", "ENU", "RDF"},
-      {"unity", "EUN", "RUF"},  {"unreal", "NEU", "FRU"}, {"direct3d", "EUN", "RUF"},
+      {"ros", "ENU", "FLU"},   {"ned", "NED", "FRD"},    {"ros_optical", "ENU", "RDF"},
+      {"unity", "EUN", "RUF"}, {"unreal", "NEU", "FRU"}, {"direct3d", "EUN", "RUF"},
   };
   return kPresets;
 }
@@ -252,11 +262,20 @@ inline std::vector<std::string> AllBodyTriads() {
 inline std::string WithCompassAliases(std::string t) {
   for (char& c : t) {
     switch (c) {
-      case 'F': c = 'N'; break;
-      case 'B': c = 'S'; break;
-      case 'R': c = 'E'; break;
-      case 'L': c = 'W'; break;
-      default: break;
+      case 'F':
+        c = 'N';
+        break;
+      case 'B':
+        c = 'S';
+        break;
+      case 'R':
+        c = 'E';
+        break;
+      case 'L':
+        c = 'W';
+        break;
+      default:
+        break;
     }
   }
   return t;
@@ -288,10 +307,14 @@ struct TestSpec {
   }
   int Count() const {
     switch (rep) {
-      case TestRep::kQuat: return 4;
-      case TestRep::kMatrix: return 9;
-      case TestRep::kAxisAngle: return 4;
-      default: return 3;
+      case TestRep::kQuat:
+        return 4;
+      case TestRep::kMatrix:
+        return 9;
+      case TestRep::kAxisAngle:
+        return 4;
+      default:
+        return 3;
     }
   }
   // The Euler sequence behind euler / ypr / rpy (ypr and rpy are intrinsic ZYX).
@@ -327,23 +350,40 @@ inline TestSpec ParseTestSpec(const std::string& text) {
   std::vector<std::string> words = absl::StrSplit(body, ':');
   const std::string& r = words[0];
   size_t first_option = 1;
-  if (r == "quat") s.rep = TestRep::kQuat;
-  else if (r == "euler") { s.rep = TestRep::kEuler; s.sequence = words[1]; first_option = 2; }
-  else if (r == "ypr") s.rep = TestRep::kYpr;
-  else if (r == "rpy") s.rep = TestRep::kRpy;
-  else if (r == "matrix") s.rep = TestRep::kMatrix;
-  else if (r == "axisangle") s.rep = TestRep::kAxisAngle;
-  else if (r == "rotvec") s.rep = TestRep::kRotvec;
-  else if (r == "mrp") s.rep = TestRep::kMrp;
-  else ADD_FAILURE() << "test bug: representation '" << r << "'";
+  if (r == "quat")
+    s.rep = TestRep::kQuat;
+  else if (r == "euler") {
+    s.rep = TestRep::kEuler;
+    s.sequence = words[1];
+    first_option = 2;
+  } else if (r == "ypr")
+    s.rep = TestRep::kYpr;
+  else if (r == "rpy")
+    s.rep = TestRep::kRpy;
+  else if (r == "matrix")
+    s.rep = TestRep::kMatrix;
+  else if (r == "axisangle")
+    s.rep = TestRep::kAxisAngle;
+  else if (r == "rotvec")
+    s.rep = TestRep::kRotvec;
+  else if (r == "mrp")
+    s.rep = TestRep::kMrp;
+  else
+    ADD_FAILURE() << "test bug: representation '" << r << "'";
   for (size_t i = first_option; i < words.size(); ++i) {
     const std::string& w = words[i];
-    if (w == "deg") s.deg = true;
-    else if (w == "xyzw") s.xyzw = true;
-    else if (w == "colmajor") s.colmajor = true;
-    else if (w == "orthonormalize") s.orthonormalize = true;
-    else if (w == "passive") s.passive = true;
-    else if (w != "rad" && w != "wxyz" && w != "rowmajor") ADD_FAILURE() << "test bug: " << w;
+    if (w == "deg")
+      s.deg = true;
+    else if (w == "xyzw")
+      s.xyzw = true;
+    else if (w == "colmajor")
+      s.colmajor = true;
+    else if (w == "orthonormalize")
+      s.orthonormalize = true;
+    else if (w == "passive")
+      s.passive = true;
+    else if (w != "rad" && w != "wxyz" && w != "rowmajor")
+      ADD_FAILURE() << "test bug: " << w;
   }
   return s;
 }
@@ -408,9 +448,15 @@ inline void Encode(const TestSpec& s, Eigen::Quaterniond q, SeededRandom& rng, d
     case TestRep::kQuat: {
       const double f = rng.Sign() * rng.Uniform(0.5, 2.0);
       if (s.xyzw) {
-        out[0] = f * q.x(); out[1] = f * q.y(); out[2] = f * q.z(); out[3] = f * q.w();
+        out[0] = f * q.x();
+        out[1] = f * q.y();
+        out[2] = f * q.z();
+        out[3] = f * q.w();
       } else {
-        out[0] = f * q.w(); out[1] = f * q.x(); out[2] = f * q.y(); out[3] = f * q.z();
+        out[0] = f * q.w();
+        out[1] = f * q.x();
+        out[2] = f * q.y();
+        out[3] = f * q.z();
       }
       break;
     }
@@ -441,11 +487,20 @@ inline void Encode(const TestSpec& s, Eigen::Quaterniond q, SeededRandom& rng, d
       Eigen::Vector3d axis = aa.axis() * rng.Uniform(0.1, 10);
       double angle = aa.angle();
       switch (rng.UniformInt(0, 2)) {
-        case 0: break;
-        case 1: axis = -axis; angle = -angle; break;
-        case 2: angle -= 2 * M_PI; break;
+        case 0:
+          break;
+        case 1:
+          axis = -axis;
+          angle = -angle;
+          break;
+        case 2:
+          angle -= 2 * M_PI;
+          break;
       }
-      out[0] = axis.x(); out[1] = axis.y(); out[2] = axis.z(); out[3] = angle / k;
+      out[0] = axis.x();
+      out[1] = axis.y();
+      out[2] = axis.z();
+      out[3] = angle / k;
       break;
     }
     case TestRep::kRotvec: {
@@ -453,14 +508,18 @@ inline void Encode(const TestSpec& s, Eigen::Quaterniond q, SeededRandom& rng, d
       double angle = aa.angle();
       if (angle > 0 && rng.Coin()) angle -= 2 * M_PI;  // |v| > π, same rotation
       const Eigen::Vector3d r = aa.axis() * angle / k;
-      out[0] = r.x(); out[1] = r.y(); out[2] = r.z();
+      out[0] = r.x();
+      out[1] = r.y();
+      out[2] = r.z();
       break;
     }
     case TestRep::kMrp: {
       const Eigen::AngleAxisd aa(q);
       Eigen::Vector3d p = aa.axis() * std::tan(aa.angle() / 4);
       if (p.norm() > 0 && rng.Coin()) p = -p / p.squaredNorm();  // the longer set
-      out[0] = p.x(); out[1] = p.y(); out[2] = p.z();
+      out[0] = p.x();
+      out[1] = p.y();
+      out[2] = p.z();
       break;
     }
   }
@@ -496,8 +555,8 @@ inline ::testing::AssertionResult IsCanonicalOutput(const TestSpec& s, const dou
       if (!(std::abs(n - 1) <= kUnitTol))
         return ::testing::AssertionFailure() << "axis of norm " << n;
       if (!(v[3] >= 0 && v[3] <= half_turn))
-        return ::testing::AssertionFailure() << "angle " << v[3] << " outside [0, " << half_turn
-                                             << "]";
+        return ::testing::AssertionFailure()
+               << "angle " << v[3] << " outside [0, " << half_turn << "]";
       if (v[3] == 0 && !(v[0] == 1 && v[1] == 0 && v[2] == 0))
         return ::testing::AssertionFailure() << "the identity's axis is not (1, 0, 0)";
       return ::testing::AssertionSuccess();

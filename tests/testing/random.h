@@ -30,8 +30,8 @@ class SeededRandom {
       : seed_(SeedFromEnvironmentOr(default_seed)),
         engine_(seed_),
         trace_(__FILE__, __LINE__,
-               "random seed " + std::to_string(seed_) + " (rerun with ORIENT_TEST_SEED=" +
-                   std::to_string(seed_) + ")") {}
+               "random seed " + std::to_string(seed_) +
+                   " (rerun with ORIENT_TEST_SEED=" + std::to_string(seed_) + ")") {}
 
   SeededRandom(const SeededRandom&) = delete;
   SeededRandom& operator=(const SeededRandom&) = delete;
