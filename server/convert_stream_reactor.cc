@@ -237,8 +237,9 @@ void ConvertStreamReactor::OnDone() {
         "samples=%d errors=%d duration=%s status=%s%s%s",
         id_, peer_, from_text_.empty() ? "-" : from_text_, to_text_.empty() ? "-" : to_text_,
         spec_changes_, requests_, responses_, batches_.samples(), batches_.errors(),
-        absl::FormatDuration(absl::Now() - start_), CodeName(end.error_code()),
-        end.ok() ? "" : " message=", end.error_message());
+        absl::FormatDuration(absl::Now() - start_),
+        cancelled_ ? "CANCELLED" : CodeName(end.error_code()),
+        cancelled_ || end.ok() ? "" : " message=", cancelled_ ? "" : end.error_message());
   }
   registry_->Remove(this);
   delete this;
