@@ -234,7 +234,10 @@ int RunConvert(const client::OrientClient& client, const ConvertOptions& options
     }
   }
 
-  // 3. Rows out on the feeder thread, answers in here.
+  // 3. Rows out on the feeder thread, answers in here. The input must not be tied to an
+  // output (std::cin is tied to std::cout): each read would flush that output from the feeder
+  // thread while this one writes to it.
+  std::ostream* const tied = in.tie(nullptr);
   BatchQueue queue(options.max_in_flight);
   Feeder feeder(options, format, &lines, stream.get(), &queue);
   std::thread feeder_thread([&feeder, &first_data] { feeder.Run(std::move(first_data)); });
@@ -319,6 +322,7 @@ int RunConvert(const client::OrientClient& client, const ConvertOptions& options
   }
   queue.Stop();
   feeder_thread.join();
+  in.tie(tied);
   writer.Flush();
   if (progress_shown) err << "\n";
 

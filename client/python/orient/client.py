@@ -27,8 +27,14 @@ from numpy.typing import ArrayLike
 
 from orient import _wire
 from orient._proto import convert_pb2, describe_pb2, orient_service_pb2_grpc
-from orient.errors import BadSamplesError, DataLossError, InternalError, from_rpc_error
-from orient.errors import invalid_argument
+from orient.errors import (
+    BadSamplesError,
+    DataLossError,
+    InternalError,
+    error_for,
+    from_rpc_error,
+    invalid_argument,
+)
 from orient.results import Batch, SampleError, StreamResult
 
 __all__ = ["Client"]
@@ -69,6 +75,7 @@ class Client:
             ],
         )
         self._stub = orient_service_pb2_grpc.OrientServiceStub(self._channel)
+        self._closed = False
 
     @property
     def target(self) -> str:
@@ -76,7 +83,9 @@ class Client:
         return self._target
 
     def close(self) -> None:
-        """Closes the channel; open streams are cancelled."""
+        """Closes the channel; open streams are cancelled. Later calls raise OrientError
+        (FAILED_PRECONDITION)."""
+        self._closed = True
         self._channel.close()
 
     def __enter__(self) -> "Client":
@@ -202,6 +211,7 @@ class Client:
         order raises :class:`DataLossError`. A bad spec raises :class:`InvalidArgumentError`
         (the stream ends there); leaving the loop early cancels the stream.
         """
+        self._check_open()
         pending: Deque[Tuple[int, int, int, bool]] = collections.deque()
         lock = threading.Lock()
         failure: List[BaseException] = []
@@ -301,7 +311,12 @@ class Client:
 
     # Helpers -------------------------------------------------------------------------------
 
+    def _check_open(self) -> None:
+        if self._closed:
+            raise error_for(grpc.StatusCode.FAILED_PRECONDITION, "the client is closed")
+
     def _unary(self, method: Any, request: Any) -> Any:
+        self._check_open()
         try:
             return method(request, timeout=self._timeout)
         except grpc.RpcError as e:

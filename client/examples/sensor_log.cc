@@ -1,0 +1,290 @@
+// sensor_log: streams a real flight log through orientd into ROS conventions and prints a
+// short summary.
+//
+//   build/bin/orient_sensor_log --server=127.0.0.1:50051
+//   build/bin/orient_sensor_log --limit=300        # the first 300 samples only
+//
+// The default input is client/examples/data/px4_x21_attitude.csv (see SOURCES.md there): a real
+// PX4 quadrotor flight, `vehicle_attitude` quaternions w x y z rotating the FRD body into the
+// local NED earth frame (spec quat@ned). The log is streamed twice through one ConvertStream
+// each, in batches with their timestamps: into its own convention's roll/pitch/yaw
+// (rpy:deg@ned) and into ROS REP 103's (rpy:deg@ros, ENU/FLU). The summary shows both and
+// checks the textbook relation between them, roll_ros = roll_ned, pitch_ros = −pitch_ned,
+// yaw_ros = 90° − yaw_ned: only the server converts; this program only compares its answers.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/strip.h"
+#include "absl/strings/ascii.h"
+#include "absl/strings/str_split.h"
+#include "client/cpp/csv.h"
+#include "client/cpp/orient_client.h"
+#include "client/cpp/status.h"
+#include "core/status_macros.h"
+
+ABSL_FLAG(std::string, server, "127.0.0.1:50051", "orientd's address, HOST:PORT");
+ABSL_FLAG(std::string, input, ORIENT_EXAMPLE_DATA_DIR "/px4_x21_attitude.csv",
+          "the log: CSV with a header naming its columns");
+ABSL_FLAG(std::string, time_field, "timestamp_us", "the column holding each sample's time");
+ABSL_FLAG(int64_t, time_unit_ns, 1000, "nanoseconds per unit of the time column (µs: 1000)");
+ABSL_FLAG(std::string, value_fields, "q_w,q_x,q_y,q_z",
+          "the columns holding the orientation, in the order of --from's values");
+ABSL_FLAG(std::string, from, "quat@ned", "the log's own spec");
+ABSL_FLAG(std::string, native, "rpy:deg@ned", "the log's convention, as angles");
+ABSL_FLAG(std::string, to, "rpy:deg@ros", "the target convention, as angles");
+ABSL_FLAG(int, limit, 0, "convert only the first N samples (0: all)");
+ABSL_FLAG(int, batch_size, 512, "samples per request");
+ABSL_FLAG(std::string, output, "", "also write time,roll,pitch,yaw in --to to this CSV file");
+
+namespace {
+
+using orient::client::OrientClient;
+namespace v1 = orient::v1;
+
+struct Log {
+  std::vector<std::string> names;  // the value columns
+  std::vector<int64_t> time_ns;
+  std::vector<double> values;  // packed, names.size() per sample
+  int64_t size() const { return static_cast<int64_t>(time_ns.size()); }
+};
+
+absl::StatusOr<Log> ReadLog(const std::string& path, int limit) {
+  std::ifstream in(path);
+  if (!in) return absl::NotFoundError(absl::StrCat("cannot open ", path));
+  orient::cli::LineReader lines(&in);
+  std::string line;
+  int64_t number;
+  if (!lines.Next(&line, &number)) return absl::InvalidArgumentError(path + " is empty");
+  std::vector<std::string> header;
+  for (absl::string_view f : orient::cli::SplitCsvLine(line)) {
+    if (absl::ConsumePrefix(&f, "#")) f = absl::StripAsciiWhitespace(f);
+    header.emplace_back(f);
+  }
+  auto column = [&](const std::string& name) -> absl::StatusOr<int> {
+    auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) {
+      return absl::InvalidArgumentError(absl::StrCat(path, ": no column '", name, "'"));
+    }
+    return static_cast<int>(it - header.begin());
+  };
+  Log log;
+  ORIENT_ASSIGN_OR_RETURN(const int time_col, column(absl::GetFlag(FLAGS_time_field)));
+  std::vector<int> value_cols;
+  for (absl::string_view name : absl::StrSplit(absl::GetFlag(FLAGS_value_fields), ',')) {
+    ORIENT_ASSIGN_OR_RETURN(int c, column(std::string(name)));
+    value_cols.push_back(c);
+    log.names.emplace_back(name);
+  }
+  const int64_t unit = absl::GetFlag(FLAGS_time_unit_ns);
+  while (lines.Next(&line, &number) && (limit <= 0 || log.size() < limit)) {
+    const std::vector<absl::string_view> fields = orient::cli::SplitCsvLine(line);
+    int64_t t;
+    if (static_cast<int>(fields.size()) != static_cast<int>(header.size()) ||
+        !absl::SimpleAtoi(fields[time_col], &t)) {
+      return absl::InvalidArgumentError(absl::StrCat(path, ":", number, ": malformed row"));
+    }
+    log.time_ns.push_back(t * unit);
+    for (int c : value_cols) {
+      double v;
+      if (!absl::SimpleAtod(fields[c], &v)) {
+        return absl::InvalidArgumentError(
+            absl::StrCat(path, ":", number, ": field '", fields[c], "' is not a number"));
+      }
+      log.values.push_back(v);
+    }
+  }
+  return log;
+}
+
+struct Converted {
+  v1::ConversionInfo info;
+  std::vector<double> values;  // packed, info.output_width() per sample
+  int64_t rejected = 0;
+  int64_t gimbal_locked = 0;
+  int batches = 0;
+};
+
+// Streams the whole log from `from` to `to`, one batch in flight at a time.
+absl::StatusOr<Converted> Stream(const OrientClient& client, const Log& log,
+                                 const std::string& from, const std::string& to, int batch) {
+  std::unique_ptr<orient::client::ConvertStream> stream = client.OpenStream();
+  Converted out;
+  const int k = static_cast<int>(log.names.size());
+  for (int64_t start = 0; start < log.size() || start == 0; start += batch) {
+    const int64_t n = std::min<int64_t>(batch, log.size() - start);
+    v1::ConvertStreamRequest request;
+    if (start == 0) {
+      request.mutable_from()->set_text(from);
+      request.mutable_to()->set_text(to);
+      request.set_source_id("px4_x21");
+    }
+    request.mutable_batch()->mutable_values()->Add(log.values.begin() + start * k,
+                                                   log.values.begin() + (start + n) * k);
+    request.mutable_batch()->mutable_timestamps_ns()->Add(log.time_ns.begin() + start,
+                                                          log.time_ns.begin() + start + n);
+    (void)stream->Send(std::move(request));  // a failure shows in Read
+    v1::ConvertStreamResponse response;
+    ORIENT_ASSIGN_OR_RETURN(bool got, stream->Read(&response));
+    if (!got) return absl::DataLossError("the stream ended early");
+    if (response.has_conversion()) out.info = response.conversion();
+    const v1::BatchResult& r = response.result();
+    for (int64_t i = 0; i < n; ++i) {
+      if (r.timestamps_ns(i) != log.time_ns[start + i]) {
+        return absl::DataLossError(absl::StrCat("timestamp of sample ", start + i, " changed"));
+      }
+    }
+    out.values.insert(out.values.end(), r.values().begin(), r.values().end());
+    out.rejected += r.errors_size();
+    out.gimbal_locked += std::count(r.gimbal_lock().begin(), r.gimbal_lock().end(), true);
+    ++out.batches;
+    if (n <= 0) break;
+  }
+  stream->CloseSend();
+  v1::ConvertStreamResponse extra;
+  ORIENT_ASSIGN_OR_RETURN(bool more, stream->Read(&extra));
+  if (more) return absl::DataLossError("an answer arrived for no request");
+  return out;
+}
+
+// a − b wrapped into (−180, 180].
+double AngleDiff(double a, double b) {
+  double d = std::fmod(a - b, 360.0);
+  if (d > 180) d -= 360;
+  if (d <= -180) d += 360;
+  return d;
+}
+
+struct Range {
+  double min = std::numeric_limits<double>::infinity();
+  double max = -std::numeric_limits<double>::infinity();
+  double sum = 0;
+  int64_t n = 0;
+  void Add(double v) {
+    if (std::isnan(v)) return;
+    min = std::min(min, v);
+    max = std::max(max, v);
+    sum += v;
+    ++n;
+  }
+  std::string Format() const {
+    return n == 0 ? "      -        -        -"
+                  : absl::StrFormat("%8.2f %8.2f %8.2f", min, sum / n, max);
+  }
+};
+
+int Run() {
+  const std::string input = absl::GetFlag(FLAGS_input);
+  absl::StatusOr<Log> log = ReadLog(input, absl::GetFlag(FLAGS_limit));
+  if (!log.ok()) {
+    std::cerr << "sensor_log: " << orient::client::StatusLine(log.status()) << "\n";
+    return 2;
+  }
+  absl::StatusOr<OrientClient> client = OrientClient::Create(absl::GetFlag(FLAGS_server));
+  if (!client.ok()) {
+    std::cerr << "sensor_log: " << orient::client::StatusLine(client.status()) << "\n";
+    return 2;
+  }
+  const int batch = std::max(1, absl::GetFlag(FLAGS_batch_size));
+  const std::string from = absl::GetFlag(FLAGS_from);
+  absl::StatusOr<Converted> native = Stream(*client, *log, from, absl::GetFlag(FLAGS_native), batch);
+  absl::StatusOr<Converted> ros = Stream(*client, *log, from, absl::GetFlag(FLAGS_to), batch);
+  for (const auto* c : {&native, &ros}) {
+    if (!c->ok()) {
+      std::cerr << "sensor_log: " << orient::client::StatusLine(c->status()) << "\n";
+      return 3;
+    }
+  }
+  const int64_t n = log->size();
+  const int m = static_cast<int>(ros->info.output_width());
+  const double seconds =
+      n > 1 ? static_cast<double>(log->time_ns.back() - log->time_ns.front()) * 1e-9 : 0.0;
+  const size_t slash = input.find_last_of('/');
+  std::printf("%s: %lld samples over %.2f s (%.1f Hz), values %s\n",
+              input.substr(slash == std::string::npos ? 0 : slash + 1).c_str(),
+              static_cast<long long>(n), seconds, seconds > 0 ? (n - 1) / seconds : 0.0,
+              absl::StrJoin(log->names, " ").c_str());
+  std::printf("streamed %s -> %s and -> %s, %d batches each of up to %d; %lld rejected, %lld "
+              "gimbal-locked\n\n",
+              ros->info.from().c_str(), native->info.to().c_str(), ros->info.to().c_str(),
+              ros->batches, batch, static_cast<long long>(ros->rejected),
+              static_cast<long long>(ros->gimbal_locked));
+
+  if (m == 3 && static_cast<int>(native->info.output_width()) == 3) {
+    Range nr[3], rr[3];
+    double dev[3] = {0, 0, 0};
+    for (int64_t i = 0; i < n; ++i) {
+      const double* a = &native->values[i * 3];
+      const double* b = &ros->values[i * 3];
+      for (int j = 0; j < 3; ++j) {
+        nr[j].Add(a[j]);
+        rr[j].Add(b[j]);
+      }
+      dev[0] = std::max(dev[0], std::abs(AngleDiff(b[0], a[0])));
+      dev[1] = std::max(dev[1], std::abs(AngleDiff(b[1], -a[1])));
+      dev[2] = std::max(dev[2], std::abs(AngleDiff(b[2], 90.0 - a[2])));
+    }
+    std::printf("           %-26s   %s\n", native->info.to().c_str(), ros->info.to().c_str());
+    std::printf("  [deg]       min     mean      max        min     mean      max\n");
+    const auto& names = ros->info.output_value_names();
+    for (int j = 0; j < 3; ++j) {
+      std::printf("  %-6s %s   %s\n", names[j].c_str(), nr[j].Format().c_str(),
+                  rr[j].Format().c_str());
+    }
+    if (n > 0) {
+      std::printf("\nfirst sample: %s = (%s) -> %s = (%.4f, %.4f, %.4f)\n", from.c_str(),
+                  absl::StrJoin(absl::MakeConstSpan(log->values.data(), log->names.size()), ", ",
+                                [](std::string* s, double v) { absl::StrAppend(s, v); })
+                      .c_str(),
+                  ros->info.to().c_str(), ros->values[0], ros->values[1], ros->values[2]);
+    }
+    std::printf("check (ned -> ros): roll equal, pitch negated, yaw = 90 - yaw: max deviation "
+                "%.3g, %.3g, %.3g deg\n",
+                dev[0], dev[1], dev[2]);
+  }
+
+  const std::string output = absl::GetFlag(FLAGS_output);
+  if (!output.empty()) {
+    std::ofstream out(output);
+    orient::cli::CsvWriter writer(&out);
+    std::vector<std::string> header = {"time_ns"};
+    for (const std::string& name : ros->info.output_value_names()) header.push_back(name);
+    writer.WriteHeader(header);
+    for (int64_t i = 0; i < n; ++i) {
+      writer.WriteRow(absl::StrCat(log->time_ns[i]), true,
+                      absl::MakeConstSpan(ros->values.data() + i * m, m));
+    }
+    writer.Flush();
+    if (!writer.ok()) {
+      std::cerr << "sensor_log: writing " << output << " failed\n";
+      return 3;
+    }
+    std::printf("wrote %s\n", output.c_str());
+  }
+  return ros->rejected > 0 ? 1 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  absl::SetProgramUsageMessage(
+      "Streams a real flight log (PX4, NED/FRD) through orientd into ROS ENU/FLU roll/pitch/yaw "
+      "and prints a summary.\n  orient_sensor_log --server=127.0.0.1:50051 [--limit=N]");
+  absl::ParseCommandLine(argc, argv);
+  return Run();
+}
