@@ -620,6 +620,22 @@ TEST(ConvertInvalid, QuaternionNormJustAboveMinimumIsNormalised) {
       ArrayNear(A<4>(MustConvertOne("quat", "quat", {-4, 0, 0, 0})), {1, 0, 0, 0}, kElementTol));
 }
 
+// §4: "any other finite quaternion is normalised"; axis–angle axes need not be unit; any
+// finite MRP is valid. The batch path must not overflow on squares of large values.
+TEST(ConvertInvalid, ExtremeFiniteValuesAreAccepted) {
+  EXPECT_TRUE(ArrayNear(A<4>(MustConvertOne("quat", "quat", {3e200, 0, 4e200, 0})),
+                        {0.6, 0, 0.8, 0}, kElementTol));
+  EXPECT_TRUE(ArrayNear(A<4>(MustConvertOne("quat:xyzw", "quat", {0, 4e200, 0, -3e200})),
+                        {0.6, 0, -0.8, 0}, kElementTol));
+  const double h = std::sqrt(0.5);
+  EXPECT_TRUE(ArrayNear(A<4>(MustConvertOne("axisangle:deg", "quat", {0, 0, 1e300, 90})),
+                        {h, 0, 0, h}, kElementTol));
+  EXPECT_TRUE(ArrayNear(A<4>(MustConvertOne("axisangle:deg", "quat", {0, 0, 1e-170, 90})),
+                        {h, 0, 0, h}, kElementTol));
+  EXPECT_TRUE(
+      ArrayNear(A<4>(MustConvertOne("mrp", "quat", {0, 1e200, 0})), {1, 0, 0, 0}, kElementTol));
+}
+
 TEST(ConvertInvalid, MatrixNotOrthonormalIsAnErrorUnlessOrthonormalize) {
   SeededRandom rng(633);
   const auto message = HasSubstr("orthonormal");
