@@ -31,3 +31,8 @@ run: build
 
 clean:
 	rm -rf $(BUILD_DIR)
+
+# Starts orientd on a free loopback port, runs both samples (client/examples/demo.sh), stops it.
+.PHONY: demo
+demo: build
+	@bash client/examples/demo.sh $(BUILD_DIR)

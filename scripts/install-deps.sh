@@ -14,6 +14,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev libeigen3-dev
   # the Python client and its tests (run with /usr/bin/python3)
   python3 python3-grpcio python3-protobuf python3-numpy python3-pytest
+  # the Python game-stream sample's plot
+  python3-matplotlib
 )
 
 if [[ "${1:-}" == "--list" ]]; then
