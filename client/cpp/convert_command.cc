@@ -324,7 +324,7 @@ int RunConvert(const client::OrientClient& client, const ConvertOptions& options
   feeder_thread.join();
   in.tie(tied);
   writer.Flush();
-  if (progress_shown) err << "\n";
+  if (progress_shown) err << "\r" << cmd << ": " << written << " rows converted\n";
 
   if (!status.ok()) {
     err << cmd << ": " << client::StatusLine(status) << "\n";

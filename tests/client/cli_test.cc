@@ -314,6 +314,10 @@ struct BadRowCase {
   bool time_column = false;
 };
 
+void PrintTo(const BadRowCase& c, std::ostream* os) {
+  *os << c.name << " (" << c.from << ": '" << c.bad << "')";
+}
+
 class CliBadRowTest : public CliTest, public ::testing::WithParamInterface<BadRowCase> {};
 
 // The first line of `err` that starts with `prefix`, or "" if none does.
