@@ -1,10 +1,12 @@
 #include "core/convert.h"
 
+#include <algorithm>
 #include <limits>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "core/internal/batch.h"
 #include "core/internal/codec.h"
 #include "core/status_macros.h"
 
@@ -81,22 +83,12 @@ absl::Status Converter::ConvertBatch(absl::Span<const double> in, absl::Span<dou
   }
   const internal::Layout from = internal::MakeLayout(from_);
   const internal::Layout to = internal::MakeLayout(to_);
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (size_t i = 0; i < n; ++i) {
-    SampleStatus& st = status[i];
-    st = SampleStatus();
-    double* o = out.data() + i * out_width_;
-    internal::Quat q;
-    if (!internal::Decode(from, in.data() + i * in_width_, &q, &st)) {
-      for (int k = 0; k < out_width_; ++k) o[k] = nan;
-      continue;
-    }
-    if (change_) {
-      const Quaternion c =
-          change_->Apply(Quaternion::FromUnitWxyzUnchecked(q.w, q.x, q.y, q.z));
-      q = {c.w(), c.x(), c.y(), c.z()};
-    }
-    internal::Encode(to, q, o, &st);
+  internal::QuatTile tile;
+  for (size_t start = 0; start < n; start += internal::kTile) {
+    const int m = static_cast<int>(std::min<size_t>(internal::kTile, n - start));
+    internal::DecodeTile(from, in.data() + start * in_width_, m, &tile, &status[start]);
+    if (change_) internal::ChangeFrameTile(change_->exact(), m, &tile);
+    internal::EncodeTile(to, tile, m, out.data() + start * out_width_, &status[start]);
   }
   return absl::OkStatus();
 }
@@ -116,20 +108,19 @@ absl::Status Converter::ToQuaternions(absl::Span<const double> in, absl::Span<do
   }
   const internal::Layout from = internal::MakeLayout(from_);
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (size_t i = 0; i < n; ++i) {
-    SampleStatus& st = status[i];
-    st = SampleStatus();
-    internal::Quat r;
-    double* o = q.data() + 4 * i;
-    if (!internal::Decode(from, in.data() + i * in_width_, &r, &st)) {
-      o[0] = o[1] = o[2] = o[3] = nan;
-      continue;
+  internal::QuatTile tile;
+  for (size_t start = 0; start < n; start += internal::kTile) {
+    const int m = static_cast<int>(std::min<size_t>(internal::kTile, n - start));
+    internal::DecodeTile(from, in.data() + start * in_width_, m, &tile, &status[start]);
+    if (change_) internal::ChangeFrameTile(change_->exact(), m, &tile);
+    double* o = q.data() + 4 * start;
+    for (int l = 0; l < m; ++l) {
+      const bool ok = status[start + l].ok();
+      o[4 * l] = ok ? tile.w[l] : nan;
+      o[4 * l + 1] = ok ? tile.x[l] : nan;
+      o[4 * l + 2] = ok ? tile.y[l] : nan;
+      o[4 * l + 3] = ok ? tile.z[l] : nan;
     }
-    if (change_) {
-      const Quaternion c = change_->Apply(Quaternion::FromUnitWxyzUnchecked(r.w, r.x, r.y, r.z));
-      r = {c.w(), c.x(), c.y(), c.z()};
-    }
-    o[0] = r.w, o[1] = r.x, o[2] = r.y, o[3] = r.z;
   }
   return absl::OkStatus();
 }
@@ -144,15 +135,15 @@ absl::Status Converter::FromQuaternions(absl::Span<const double> q, absl::Span<d
         q.size(), n * out_width_, n, out.size(), status.size()));
   }
   const internal::Layout to = internal::MakeLayout(to_);
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (size_t i = 0; i < n; ++i) {
-    double* o = out.data() + i * out_width_;
-    if (!status[i].ok()) {
-      for (int k = 0; k < out_width_; ++k) o[k] = nan;
-      continue;
+  internal::QuatTile tile;
+  for (size_t start = 0; start < n; start += internal::kTile) {
+    const int m = static_cast<int>(std::min<size_t>(internal::kTile, n - start));
+    const double* r = q.data() + 4 * start;
+    for (int l = 0; l < m; ++l) {
+      tile.w[l] = r[4 * l], tile.x[l] = r[4 * l + 1], tile.y[l] = r[4 * l + 2];
+      tile.z[l] = r[4 * l + 3];
     }
-    const double* r = q.data() + 4 * i;
-    internal::Encode(to, {r[0], r[1], r[2], r[3]}, o, &status[i]);
+    internal::EncodeTile(to, tile, m, out.data() + start * out_width_, &status[start]);
   }
   return absl::OkStatus();
 }

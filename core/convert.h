@@ -38,24 +38,26 @@ enum class SampleError : uint8_t {
   kTimestampOutOfOrder,     // streams: a timestamp not after the previous sample's
 };
 
+
 // The number of SampleError values, for tables indexed by kind.
 inline constexpr int kSampleErrorKinds = 8;
 
 // A stable snake_case name for logs and metrics ("non_finite", …).
 absl::string_view SampleErrorName(SampleError e);
 
-// What happened to one sample. Trivially copyable; no allocation.
+// What happened to one sample. Trivially copyable, 16 bytes (a batch writes one per sample),
+// no allocation.
 struct SampleStatus {
   SampleError error = SampleError::kNone;
   bool gimbal_lock = false;  // Euler outputs only: the sample was gimbal-locked
   uint8_t value_index = 0;   // kNonFinite: the first bad value's index in the sample
-  double detail = 0;         // the bad value, the norm, the orthonormality error or the det
-  // kTimestampOutOfOrder: the sample's timestamp and the previous one it did not follow.
-  int64_t timestamp_ns = 0;
-  int64_t previous_timestamp_ns = 0;
+  // The bad value, the norm, the orthonormality error or the det; for
+  // kTimestampOutOfOrder, how many ns the timestamp lies before the previous sample's (≥ 0).
+  double detail = 0;
 
   bool ok() const { return error == SampleError::kNone; }
 };
+static_assert(sizeof(SampleStatus) == 16, "a batch writes one SampleStatus per sample");
 
 class Converter {
  public:

@@ -195,18 +195,18 @@ absl::StatusOr<FrameChange> FrameChange::Create(const Frame& from, const Frame& 
   // D is one of the 24 rotations of a cube: its components are 0, ±1/2, ±√½ or ±1 exactly.
   // Snap them, so that e.g. yaw +90° comes out as (√½, 0, 0, √½) with equal digits.
   for (double* c : {&dq.w, &dq.x, &dq.y, &dq.z}) *c = SnapCubeComponent(*c);
-  fc.d_ = Quaternion::FromUnitWxyzUnchecked(dq.w, dq.x, dq.y, dq.z);
+  fc.exact_.d = Quaternion::FromUnitWxyzUnchecked(dq.w, dq.x, dq.y, dq.z);
   for (int r = 0; r < 3; ++r) {
     for (int k = 0; k < 3; ++k) {
       if (fc.c_body_[3 * r + k] != 0) {
-        fc.perm_[r] = k;
-        fc.sign_[r] = fc.c_body_[3 * r + k] * fc.det_;
+        fc.exact_.perm[r] = k;
+        fc.exact_.sign[r] = fc.c_body_[3 * r + k] * fc.det_;
       }
     }
   }
   const SignedPermutation identity = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  fc.d_identity_ = d == identity;
-  fc.identity_ = fc.d_identity_ && fc.c_body_ == identity;
+  fc.exact_.d_identity = d == identity;
+  fc.identity_ = fc.exact_.d_identity && fc.c_body_ == identity;
   return fc;
 }
 
@@ -215,10 +215,11 @@ Quaternion FrameChange::Apply(const Quaternion& q_a) const {
   // C_b·R_a·C_bᵀ: the vector part turns by the proper det·C_b, exactly (a signed
   // permutation); w is unchanged. Then the product with D = C_w·C_bᵀ.
   const double v[3] = {q_a.x(), q_a.y(), q_a.z()};
-  const internal::Quat inner{q_a.w(), sign_[0] * v[perm_[0]], sign_[1] * v[perm_[1]],
-                             sign_[2] * v[perm_[2]]};
-  if (d_identity_) return Quaternion::FromUnitWxyzUnchecked(inner.w, inner.x, inner.y, inner.z);
-  const internal::Quat out = internal::Mul({d_.w(), d_.x(), d_.y(), d_.z()}, inner);
+  const Exact& e = exact_;
+  const internal::Quat inner{q_a.w(), e.sign[0] * v[e.perm[0]], e.sign[1] * v[e.perm[1]],
+                             e.sign[2] * v[e.perm[2]]};
+  if (e.d_identity) return Quaternion::FromUnitWxyzUnchecked(inner.w, inner.x, inner.y, inner.z);
+  const internal::Quat out = internal::Mul({e.d.w(), e.d.x(), e.d.y(), e.d.z()}, inner);
   return Quaternion::FromUnitWxyzUnchecked(out.w, out.x, out.y, out.z);
 }
 

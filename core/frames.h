@@ -105,16 +105,23 @@ class FrameChange {
   const SignedPermutation& body_change() const { return c_body_; }    // C_b
   bool is_identity() const { return identity_; }
 
+  // The change in the form Apply uses, for the batch kernels: the vector part becomes
+  // u[r] = sign[r]·v[perm[r]] (that is det·C_b·v), then q_b = d ⊗ (w, u).
+  struct Exact {
+    int perm[3] = {0, 1, 2};
+    double sign[3] = {1, 1, 1};
+    Quaternion d;  // quaternion of the proper rotation D = C_w·C_bᵀ
+    bool d_identity = true;
+  };
+  const Exact& exact() const { return exact_; }
+
  private:
   FrameChange() = default;
 
   SignedPermutation c_world_{};
   SignedPermutation c_body_{};
-  int det_ = 1;         // det C_w = det C_b
-  int perm_[3] = {0, 1, 2};       // det·C_b as a permutation with signs:
-  double sign_[3] = {1, 1, 1};    //   (det·C_b·v)[r] = sign_[r]·v[perm_[r]]
-  Quaternion d_;        // quaternion of the proper rotation D = C_w·C_bᵀ
-  bool d_identity_ = true;
+  int det_ = 1;  // det C_w = det C_b
+  Exact exact_;
   bool identity_ = true;
 };
 

@@ -104,8 +104,7 @@ absl::Status StreamConverter::Process(absl::Span<const double> in,
     const int64_t t = has_time ? timestamps_ns[i] : 0;
     if (st.ok() && has_time && has_last_time_ && t <= last_time_ns_) {
       st.error = SampleError::kTimestampOutOfOrder;
-      st.timestamp_ns = t;
-      st.previous_timestamp_ns = last_time_ns_;
+      st.detail = static_cast<double>(last_time_ns_ - t);
       for (int k = 0; k < 4; ++k) quats_[4 * i + k] = std::numeric_limits<double>::quiet_NaN();
     }
     ++summary_.samples_in;

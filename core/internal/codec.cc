@@ -63,10 +63,12 @@ std::string SampleErrorText(const SampleStatus& s, const Spec& spec) {
                              s.detail * (degrees ? kDegPerRad : 1.0),
                              degrees ? " deg" : " rad");
     case SampleError::kTimestampOutOfOrder:
+      if (s.detail == 0) {
+        return "timestamp equals the previous sample's: timestamps must increase";
+      }
       return absl::StrFormat(
-          "timestamp %d ns is not after the previous sample's %d ns: timestamps must "
-          "increase",
-          s.timestamp_ns, s.previous_timestamp_ns);
+          "timestamp is %.0f ns before the previous sample's: timestamps must increase",
+          s.detail);
   }
   return "unknown sample error";
 }

@@ -163,7 +163,8 @@ inline bool QuatToEuler(const Quat& q, int s1, int s2, int s3, bool intrinsic,
   }
   first = WrapPi(first);
   last = WrapPi(last);
-  if (last == 0) last = 0;  // no −0 in the zeroed angle
+  if (first == 0) first = 0;  // no −0 in a zeroed angle
+  if (last == 0) last = 0;
   if (intrinsic) {
     out[0] = first, out[1] = middle, out[2] = last;
   } else {

@@ -48,7 +48,14 @@ void JacobiEigen(double a[4][4], double v[4][4]) {
 
 }  // namespace
 
-bool NearestRotation(const double* m, Quat* q) {
+bool NearestRotation(const double* m_in, Quat* q) {
+  // The nearest rotation of c·M is that of M for any c > 0: scale by the largest element so
+  // that neither K nor the Jacobi sweeps' squares overflow or underflow.
+  double largest = 0;
+  for (int i = 0; i < 9; ++i) largest = std::fmax(largest, std::fabs(m_in[i]));
+  if (largest == 0) return false;
+  double m[9];
+  for (int i = 0; i < 9; ++i) m[i] = m_in[i] / largest;
   // K with qᵀKq = tr(R(q)ᵀ M), in the order (w, x, y, z).
   double k[4][4] = {
       {m[0] + m[4] + m[8], m[7] - m[5], m[2] - m[6], m[3] - m[1]},

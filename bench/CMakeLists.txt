@@ -1,0 +1,18 @@
+# Benchmarks: build/bin/orient_core_bench (Orient's batch API beside Eigen 3.4 and a plain
+# single-purpose kernel). `make bench` runs them; `make test` runs each once on a tiny size.
+find_package(benchmark REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+add_library(orient_bench_plain STATIC plain_kernels.cc)
+target_link_libraries(orient_bench_plain PRIVATE orient::core orient::warnings)
+target_compile_options(orient_bench_plain PRIVATE -O3 -fno-math-errno -fno-trapping-math)
+
+add_executable(orient_core_bench core_bench.cc)
+target_link_libraries(orient_core_bench PRIVATE orient::core orient_bench_plain Eigen3::Eigen
+                      benchmark::benchmark orient::warnings)
+
+if(BUILD_TESTING)
+  # Not a timing check: proves every benchmark still runs.
+  add_test(NAME orient_core_bench_runs
+           COMMAND orient_core_bench --benchmark_min_time=0.001 --benchmark_filter=.)
+endif()
