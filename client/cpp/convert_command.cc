@@ -179,8 +179,8 @@ std::string LineList(const std::vector<int64_t>& lines, int64_t total) {
 
 }  // namespace
 
-int RunConvert(const client::OrientClient& client, const ConvertOptions& options,
-               std::istream& in, std::ostream& out, std::ostream& err) {
+int RunConvert(const client::OrientClient& client, const ConvertOptions& options, std::istream& in,
+               std::ostream& out, std::ostream& err) {
   const std::string cmd = "orient convert";
   std::unique_ptr<client::ConvertStream> stream = client.OpenStream();
 
@@ -193,8 +193,8 @@ int RunConvert(const client::OrientClient& client, const ConvertOptions& options
   v1::ConvertStreamResponse response;
   absl::StatusOr<bool> got = stream->Read(&response);
   if (!got.ok() || !*got) {
-    absl::Status s = got.ok() ? absl::DataLossError("the stream ended before any response")
-                              : got.status();
+    absl::Status s =
+        got.ok() ? absl::DataLossError("the stream ended before any response") : got.status();
     err << cmd << ": " << client::StatusLine(s) << "\n";
     return s.code() == absl::StatusCode::kInvalidArgument ? kExitUsage : kExitFailure;
   }
@@ -219,8 +219,7 @@ int RunConvert(const client::OrientClient& client, const ConvertOptions& options
         std::vector<std::string> fields;
         const std::vector<absl::string_view> in_fields = SplitCsvLine(line);
         if (options.time_column) {
-          fields.emplace_back(in_fields.empty() || in_fields[0].empty() ? "time"
-                                                                        : in_fields[0]);
+          fields.emplace_back(in_fields.empty() || in_fields[0].empty() ? "time" : in_fields[0]);
         }
         for (const std::string& name : info.output_value_names()) fields.push_back(name);
         if (!options.time_column && absl::StartsWith(line, "#") && !fields.empty()) {
@@ -242,9 +241,8 @@ int RunConvert(const client::OrientClient& client, const ConvertOptions& options
   Feeder feeder(options, format, &lines, stream.get(), &queue);
   std::thread feeder_thread([&feeder, &first_data] { feeder.Run(std::move(first_data)); });
 
-  const bool show_progress =
-      options.progress == Progress::kAlways ||
-      (options.progress == Progress::kAuto && options.err_is_terminal);
+  const bool show_progress = options.progress == Progress::kAlways ||
+                             (options.progress == Progress::kAuto && options.err_is_terminal);
   const absl::Time start = absl::Now();
   absl::Time last_progress = start;
   bool progress_shown = false;

@@ -52,8 +52,8 @@ struct ConvertOptions {
 };
 
 // Runs the command; returns its exit code (exit_codes.h).
-int RunConvert(const client::OrientClient& client, const ConvertOptions& options,
-               std::istream& in, std::ostream& out, std::ostream& err);
+int RunConvert(const client::OrientClient& client, const ConvertOptions& options, std::istream& in,
+               std::ostream& out, std::ostream& err);
 
 }  // namespace orient::cli
 

@@ -13,9 +13,8 @@ ConvertStream::ConvertStream(std::shared_ptr<v1::OrientService::Stub> stub,
   call_ = stub_->ConvertStream(context_.get());
 }
 
-std::unique_ptr<ConvertStream> ConvertStream::Open(
-    std::shared_ptr<v1::OrientService::Stub> stub,
-    std::unique_ptr<grpc::ClientContext> context) {
+std::unique_ptr<ConvertStream> ConvertStream::Open(std::shared_ptr<v1::OrientService::Stub> stub,
+                                                   std::unique_ptr<grpc::ClientContext> context) {
   return std::unique_ptr<ConvertStream>(new ConvertStream(std::move(stub), std::move(context)));
 }
 
@@ -39,8 +38,7 @@ absl::StatusOr<uint64_t> ConvertStream::Send(v1::ConvertStreamRequest request) {
     sequence = next_sequence_++;
     request.set_sequence(sequence);
     const bool sets_spec = request.has_from() || request.has_to();
-    pending_.push_back(Pending{sequence,
-                               static_cast<uint64_t>(request.batch().values_size()),
+    pending_.push_back(Pending{sequence, static_cast<uint64_t>(request.batch().values_size()),
                                request.batch().timestamps_ns_size(), sets_spec});
   }
   // Recorded before the write, so that the response can never arrive first.
@@ -84,8 +82,8 @@ absl::Status ConvertStream::Check(const v1::ConvertStreamResponse& response) {
     }
     expected = pending_.front();
     if (response.sequence() != expected.sequence) {
-      const bool later = response.sequence() > expected.sequence &&
-                         response.sequence() < next_sequence_;
+      const bool later =
+          response.sequence() > expected.sequence && response.sequence() < next_sequence_;
       return absl::DataLossError(absl::StrCat(
           "ConvertStream: request ", expected.sequence, " (", expected.values,
           " values) got no response: the next response ",
@@ -98,9 +96,9 @@ absl::Status ConvertStream::Check(const v1::ConvertStreamResponse& response) {
     input_width_ = response.conversion().input_width();
     output_width_ = response.conversion().output_width();
   } else if (expected.sets_spec || input_width_ == 0) {
-    return absl::InternalError(absl::StrCat(
-        "ConvertStream: the response to request ", expected.sequence,
-        " carries no ConversionInfo, although the request set the specs"));
+    return absl::InternalError(
+        absl::StrCat("ConvertStream: the response to request ", expected.sequence,
+                     " carries no ConversionInfo, although the request set the specs"));
   }
   if (input_width_ == 0 || output_width_ == 0) {
     return absl::InternalError(absl::StrCat("ConvertStream: the server reported a width of 0 (",
@@ -110,8 +108,8 @@ absl::Status ConvertStream::Check(const v1::ConvertStreamResponse& response) {
   const uint64_t n = expected.values / input_width_;
   const auto lost = [&](absl::string_view what, uint64_t want, uint64_t got) {
     return absl::DataLossError(absl::StrCat("ConvertStream: the response to request ",
-                                            expected.sequence, " holds ", got, " ", what,
-                                            " where ", want, " were expected"));
+                                            expected.sequence, " holds ", got, " ", what, " where ",
+                                            want, " were expected"));
   };
   if (result.sample_count() != n) return lost("samples", n, result.sample_count());
   if (static_cast<uint64_t>(result.values_size()) != n * output_width_) {
@@ -167,10 +165,10 @@ absl::StatusOr<bool> ConvertStream::Read(v1::ConvertStreamResponse* response) {
   if (!pending_.empty()) {
     uint64_t values = 0;
     for (const Pending& p : pending_) values += p.values;
-    final_status_ = absl::DataLossError(absl::StrCat(
-        "ConvertStream: the stream ended OK after ", answered_, " of ", next_sequence_ - 1,
-        " responses: requests ", pending_.front().sequence, " to ", pending_.back().sequence,
-        " (", values, " values) were never answered"));
+    final_status_ = absl::DataLossError(
+        absl::StrCat("ConvertStream: the stream ended OK after ", answered_, " of ",
+                     next_sequence_ - 1, " responses: requests ", pending_.front().sequence, " to ",
+                     pending_.back().sequence, " (", values, " values) were never answered"));
     return final_status_;
   }
   final_status_ = absl::OkStatus();

@@ -4,8 +4,8 @@
 #include <cstdio>
 
 #include "absl/strings/ascii.h"
-#include "absl/strings/numbers.h"
 #include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
@@ -64,8 +64,7 @@ absl::Status ParseRow(absl::string_view line, const RowFormat& format, ParsedRow
   const int expected = format.width + (format.time_column ? 1 : 0);
   if (static_cast<int>(fields.size()) != expected) {
     return absl::InvalidArgumentError(absl::StrCat("expected ", expected, " fields (",
-                                                   FieldNames(format), "), found ",
-                                                   fields.size()));
+                                                   FieldNames(format), "), found ", fields.size()));
   }
   row->values.clear();
   int f = 0;
@@ -106,8 +105,7 @@ void CsvWriter::WriteHeader(absl::Span<const std::string> fields) {
   *out_ << absl::StrJoin(fields, ",") << '\n';
 }
 
-void CsvWriter::WriteRow(absl::string_view time, bool with_time,
-                         absl::Span<const double> values) {
+void CsvWriter::WriteRow(absl::string_view time, bool with_time, absl::Span<const double> values) {
   buffer_.clear();
   if (with_time) buffer_.append(time.data(), time.size());
   for (size_t i = 0; i < values.size(); ++i) {

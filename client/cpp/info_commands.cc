@@ -51,16 +51,17 @@ std::string FormatDescribe(const v1::DescribeResponse& d) {
     names_width = std::max(names_width, absl::StrJoin(r.value_names(), " ").size());
   }
   for (const v1::RepresentationInfo& r : d.representations()) {
-    absl::StrAppend(&s, absl::StrFormat("  %-10s %-*s  options: %s\n", r.name(),
-                                        static_cast<int>(names_width),
-                                        absl::StrJoin(r.value_names(), " "),
-                                        r.options().empty() ? std::string("-")
-                                                            : absl::StrJoin(r.options(), " ")));
+    absl::StrAppend(
+        &s,
+        absl::StrFormat("  %-10s %-*s  options: %s\n", r.name(), static_cast<int>(names_width),
+                        absl::StrJoin(r.value_names(), " "),
+                        r.options().empty() ? std::string("-") : absl::StrJoin(r.options(), " ")));
     if (!r.description().empty()) AppendWrapped(&s, r.description(), 13, kWidth);
   }
 
   if (!d.sequences().empty()) {
-    absl::StrAppend(&s, "\nEuler sequences (euler:SEQ; UPPERCASE intrinsic, lowercase extrinsic)\n");
+    absl::StrAppend(&s,
+                    "\nEuler sequences (euler:SEQ; UPPERCASE intrinsic, lowercase extrinsic)\n");
     for (const v1::EulerSequenceInfo& q : d.sequences()) {
       absl::StrAppend(&s, absl::StrFormat("  %-4s %-11s %-26s middle angle in %s\n", q.text(),
                                           q.proper() ? "proper" : "Tait-Bryan", q.formula(),
@@ -71,7 +72,8 @@ std::string FormatDescribe(const v1::DescribeResponse& d) {
   if (!d.options().empty()) {
     absl::StrAppend(&s, "\nOptions\n");
     for (const v1::OptionInfo& o : d.options()) {
-      std::string head = absl::StrFormat("  %-15s on %s", o.name(), absl::StrJoin(o.applies_to(), ", "));
+      std::string head =
+          absl::StrFormat("  %-15s on %s", o.name(), absl::StrJoin(o.applies_to(), ", "));
       if (o.is_default()) absl::StrAppend(&head, "; the default");
       if (!o.conflicts_with().empty()) {
         absl::StrAppend(&head, "; excludes ", absl::StrJoin(o.conflicts_with(), ", "));
@@ -103,8 +105,8 @@ std::string FormatDescribe(const v1::DescribeResponse& d) {
   if (!d.presets().empty()) {
     absl::StrAppend(&s, "\nFrame presets\n");
     for (const v1::PresetInfo& p : d.presets()) {
-      absl::StrAppend(&s, absl::StrFormat("  @%-12s world %-4s body %-4s %s\n", p.name(),
-                                          p.world(), p.body(), p.used_by()));
+      absl::StrAppend(&s, absl::StrFormat("  @%-12s world %-4s body %-4s %s\n", p.name(), p.world(),
+                                          p.body(), p.used_by()));
     }
   }
 
@@ -115,8 +117,8 @@ std::string FormatDescribe(const v1::DescribeResponse& d) {
   }
   if (d.has_tolerances()) {
     const v1::Tolerances& t = d.tolerances();
-    absl::StrAppend(&s, absl::StrFormat(
-                            "Tolerances: quaternion norm >= %g; matrix orthonormal within %g; "
+    absl::StrAppend(
+        &s, absl::StrFormat("Tolerances: quaternion norm >= %g; matrix orthonormal within %g; "
                             "gimbal lock within %g rad\n",
                             t.min_quaternion_norm(), t.orthonormal_tolerance(),
                             t.gimbal_lock_tolerance_rad()));

@@ -69,7 +69,8 @@ struct Subcommand {
 
 const std::vector<Subcommand>& Subcommands() {
   static const auto* const kSubcommands = new std::vector<Subcommand>{
-      {"convert", "convert CSV rows of orientations from one spec to another",
+      {"convert",
+       "convert CSV rows of orientations from one spec to another",
        "orient convert --from=SPEC --to=SPEC [--input=FILE] [--output=FILE] [flags]\n\n"
        "Reads one sample per row (the spec's values in order, comma-separated), streams the\n"
        "rows through the server in batches, and writes the converted rows with 17 significant\n"
@@ -86,12 +87,14 @@ const std::vector<Subcommand>& Subcommands() {
        "      --input=unity.csv --output=ros.csv\n"
        "  # One sample from the shell:\n"
        "  echo 90,0,0 | orient convert --from=ypr:deg --to=quat"},
-      {"describe", "list the representations, options, frames and limits the server supports",
+      {"describe",
+       "list the representations, options, frames and limits the server supports",
        "orient describe [--json] [--server=ADDR]",
        {"server", "timeout", "json"},
        "  orient describe\n"
        "  orient describe --json --server=orient.internal:50051"},
-      {"health", "check that the server is serving (exit 0 if SERVING)",
+      {"health",
+       "check that the server is serving (exit 0 if SERVING)",
        "orient health [--service=NAME] [--server=ADDR]",
        {"server", "timeout", "service"},
        "  orient health\n"
@@ -294,8 +297,7 @@ int Main(int argc, char** argv) {
   if (command->name == "convert") return Convert();
   absl::StatusOr<client::OrientClient> client = MakeClient();
   if (!client.ok()) {
-    std::cerr << "orient " << command->name << ": " << client::StatusLine(client.status())
-              << "\n";
+    std::cerr << "orient " << command->name << ": " << client::StatusLine(client.status()) << "\n";
     return kExitUsage;
   }
   if (command->name == "describe") {

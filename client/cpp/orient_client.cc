@@ -43,8 +43,8 @@ absl::StatusOr<OrientClient> OrientClient::Create(absl::string_view target,
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(ClampToInt(options.max_message_bytes));
   args.SetMaxSendMessageSize(ClampToInt(options.max_message_bytes));
-  auto channel = grpc::CreateCustomChannel(std::string(target),
-                                           grpc::InsecureChannelCredentials(), args);
+  auto channel =
+      grpc::CreateCustomChannel(std::string(target), grpc::InsecureChannelCredentials(), args);
   return OrientClient(std::move(channel), options);
 }
 
@@ -53,8 +53,7 @@ OrientClient OrientClient::FromChannel(std::shared_ptr<grpc::Channel> channel,
   return OrientClient(std::move(channel), options);
 }
 
-absl::StatusOr<v1::ConvertResponse> OrientClient::Convert(
-    const v1::ConvertRequest& request) const {
+absl::StatusOr<v1::ConvertResponse> OrientClient::Convert(const v1::ConvertRequest& request) const {
   grpc::ClientContext context;
   SetDeadline(&context, options_.timeout);
   v1::ConvertResponse response;
@@ -63,8 +62,9 @@ absl::StatusOr<v1::ConvertResponse> OrientClient::Convert(
   return response;
 }
 
-absl::StatusOr<v1::ConvertResponse> OrientClient::Convert(
-    absl::string_view from, absl::string_view to, absl::Span<const double> values) const {
+absl::StatusOr<v1::ConvertResponse> OrientClient::Convert(absl::string_view from,
+                                                          absl::string_view to,
+                                                          absl::Span<const double> values) const {
   v1::ConvertRequest request;
   request.mutable_from()->set_text(std::string(from));
   request.mutable_to()->set_text(std::string(to));
@@ -76,8 +76,7 @@ absl::StatusOr<v1::DescribeResponse> OrientClient::Describe() const {
   grpc::ClientContext context;
   SetDeadline(&context, options_.timeout);
   v1::DescribeResponse response;
-  absl::Status status =
-      FromGrpcStatus(stub_->Describe(&context, v1::DescribeRequest(), &response));
+  absl::Status status = FromGrpcStatus(stub_->Describe(&context, v1::DescribeRequest(), &response));
   if (!status.ok()) return status;
   return response;
 }

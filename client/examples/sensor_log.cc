@@ -26,13 +26,13 @@
 #include "absl/flags/usage.h"
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "absl/strings/ascii.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
-#include "absl/strings/strip.h"
-#include "absl/strings/ascii.h"
 #include "absl/strings/str_split.h"
+#include "absl/strings/strip.h"
 #include "client/cpp/csv.h"
 #include "client/cpp/orient_client.h"
 #include "client/cpp/status.h"
@@ -202,7 +202,8 @@ int Run() {
   }
   const int batch = std::max(1, absl::GetFlag(FLAGS_batch_size));
   const std::string from = absl::GetFlag(FLAGS_from);
-  absl::StatusOr<Converted> native = Stream(*client, *log, from, absl::GetFlag(FLAGS_native), batch);
+  absl::StatusOr<Converted> native =
+      Stream(*client, *log, from, absl::GetFlag(FLAGS_native), batch);
   absl::StatusOr<Converted> ros = Stream(*client, *log, from, absl::GetFlag(FLAGS_to), batch);
   for (const auto* c : {&native, &ros}) {
     if (!c->ok()) {
@@ -219,11 +220,11 @@ int Run() {
               input.substr(slash == std::string::npos ? 0 : slash + 1).c_str(),
               static_cast<long long>(n), seconds, seconds > 0 ? (n - 1) / seconds : 0.0,
               absl::StrJoin(log->names, " ").c_str());
-  std::printf("streamed %s -> %s and -> %s, %d batches each of up to %d; %lld rejected, %lld "
-              "gimbal-locked\n\n",
-              ros->info.from().c_str(), native->info.to().c_str(), ros->info.to().c_str(),
-              ros->batches, batch, static_cast<long long>(ros->rejected),
-              static_cast<long long>(ros->gimbal_locked));
+  std::printf(
+      "streamed %s -> %s and -> %s, %d batches each of up to %d; %lld rejected, %lld "
+      "gimbal-locked\n\n",
+      ros->info.from().c_str(), native->info.to().c_str(), ros->info.to().c_str(), ros->batches,
+      batch, static_cast<long long>(ros->rejected), static_cast<long long>(ros->gimbal_locked));
 
   if (m == 3 && static_cast<int>(native->info.output_width()) == 3) {
     Range nr[3], rr[3];
@@ -253,9 +254,10 @@ int Run() {
                       .c_str(),
                   ros->info.to().c_str(), ros->values[0], ros->values[1], ros->values[2]);
     }
-    std::printf("check (ned -> ros): roll equal, pitch negated, yaw = 90 - yaw: max deviation "
-                "%.3g, %.3g, %.3g deg\n",
-                dev[0], dev[1], dev[2]);
+    std::printf(
+        "check (ned -> ros): roll equal, pitch negated, yaw = 90 - yaw: max deviation "
+        "%.3g, %.3g, %.3g deg\n",
+        dev[0], dev[1], dev[2]);
   }
 
   const std::string output = absl::GetFlag(FLAGS_output);

@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
-#include "absl/strings/match.h"
 #include "core/convert.h"
 #include "core/spec.h"
 #include "gmock/gmock.h"
@@ -65,8 +65,8 @@ std::string ToCsv(const std::vector<double>& packed, int width) {
 // half turns about each axis, a tiny rotation, and pitch ±90° (gimbal lock for ZYX).
 std::vector<double> SampleQuaternions(int random_count) {
   const double h = std::sqrt(0.5);
-  std::vector<double> q = {1, 0,  0, 0,  0, 1, 0, 0,  0, 0, 1, 0,  0, 0, 0, 1,
-                           1, 1e-8, 0, 0,  h, 0, h, 0,  h, 0, -h, 0,  0.5, 0.5, 0.5, 0.5};
+  std::vector<double> q = {1, 0,    0, 0, 0, 1, 0, 0, 0, 0, 1,  0, 0,   0,   0,   1,
+                           1, 1e-8, 0, 0, h, 0, h, 0, h, 0, -h, 0, 0.5, 0.5, 0.5, 0.5};
   std::mt19937_64 rng(kSeed);
   std::normal_distribution<double> normal;
   for (int i = 0; i < random_count; ++i) {
@@ -162,23 +162,21 @@ TEST_P(CliSpecTest, ConvertsBothWaysAsTheCoreDoes) {
   const std::vector<double> values = CoreConvert(quat, spec, q);
   ExpectMatchesCore(spec, quat, values);
   // And to a second, different representation, through a small batch size.
-  ExpectMatchesCore(spec, framed ? "rpy:deg@ned" : "matrix:colmajor", values,
-                    {"--batch_size=7"});
+  ExpectMatchesCore(spec, framed ? "rpy:deg@ned" : "matrix:colmajor", values, {"--batch_size=7"});
 }
 
 std::vector<std::string> AllSpecs() {
   std::vector<std::string> specs = {
-      "quat", "quat:wxyz", "quat:xyzw", "quat:passive", "quat:xyzw:passive",
-      "ypr", "ypr:rad", "ypr:deg", "rpy", "rpy:deg", "rpy:deg:passive",
-      "matrix", "matrix:rowmajor", "matrix:colmajor", "matrix:colmajor:passive",
-      "axisangle", "axisangle:deg", "axisangle:passive", "rotvec", "rotvec:deg", "mrp",
-      "mrp:passive",
+      "quat", "quat:wxyz", "quat:xyzw", "quat:passive", "quat:xyzw:passive", "ypr", "ypr:rad",
+      "ypr:deg", "rpy", "rpy:deg", "rpy:deg:passive", "matrix", "matrix:rowmajor",
+      "matrix:colmajor", "matrix:colmajor:passive", "axisangle", "axisangle:deg",
+      "axisangle:passive", "rotvec", "rotvec:deg", "mrp", "mrp:passive",
       // Frames: every preset and explicit triads, right- and left-handed.
       "quat@ned", "quat:xyzw@unity", "rpy:deg@ros", "ypr:deg@ned", "matrix@ros_optical",
       "euler:YXZ:deg@unity", "quat@unreal", "quat@direct3d", "rotvec@ENU/FLU", "quat@NED/FRD",
       "euler:zyx:deg:passive@ned"};
-  for (const char* seq : {"XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX", "XYX", "XZX", "YXY", "YZY",
-                          "ZXZ", "ZYZ"}) {
+  for (const char* seq :
+       {"XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX", "XYX", "XZX", "YXY", "YZY", "ZXZ", "ZYZ"}) {
     std::string lower = seq;
     for (char& c : lower) c = static_cast<char>(c - 'A' + 'a');
     for (const std::string& s : {std::string(seq), lower}) {
@@ -248,8 +246,7 @@ TEST_F(CliTest, HashHeaderKeepsItsHashAndTheTimeName) {
   ProcessResult r = Convert("quat", "ypr", "#q_w,q_x,q_y,q_z\n1,0,0,0\n");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out, "#yaw,pitch,roll\n0,0,0\n");
-  r = Convert("quat", "ypr", "#timestamp [ns], q_w, q_x, q_y, q_z\n5,1,0,0,0\n",
-              {"--time_column"});
+  r = Convert("quat", "ypr", "#timestamp [ns], q_w, q_x, q_y, q_z\n5,1,0,0,0\n", {"--time_column"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out, "#timestamp [ns],yaw,pitch,roll\n5,0,0,0\n");
 }
@@ -294,8 +291,8 @@ TEST_F(CliTest, TimeColumnPassesThroughUntouched) {
 }
 
 TEST_F(CliTest, CrlfAndBlankLinesAreFineAndLinesStillCount) {
-  ProcessResult r = Convert("quat", "ypr", "w,x,y,z\r\n1,0,0,0\r\n\r\n   \n0,0,0,0\r\n",
-                            {"--on_error=skip"});
+  ProcessResult r =
+      Convert("quat", "ypr", "w,x,y,z\r\n1,0,0,0\r\n\r\n   \n0,0,0,0\r\n", {"--on_error=skip"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.out, "yaw,pitch,roll\n0,0,0\n");
   EXPECT_THAT(r.err, HasSubstr("<stdin>:5: quaternion norm 0"));
@@ -363,7 +360,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadRowCase{"TooManyFields", "quat", "1,0,0,0", "1,0,0,0,0",
                    "expected 4 fields (w, x, y, z), found 5"},
         BadRowCase{"EmptyField", "quat", "1,0,0,0", "1,,0,0", "field 2 (x) is empty"},
-        BadRowCase{"NotANumber", "rpy", "0,0,0", "0,zero,0", "field 2 (pitch) 'zero' is not a number"},
+        BadRowCase{"NotANumber", "rpy", "0,0,0", "0,zero,0",
+                   "field 2 (pitch) 'zero' is not a number"},
         BadRowCase{"NaN", "quat", "1,0,0,0", "nan,0,0,0", "value 0 (w) is nan"},
         BadRowCase{"Infinite", "ypr:deg", "0,0,0", "0,inf,0", "value 1 (pitch) is inf"},
         BadRowCase{"ZeroQuaternion", "quat:xyzw", "0,0,0,1", "0,0,0,0", "quaternion norm 0"},
@@ -375,8 +373,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadRowCase{"MatrixDegenerate", "matrix:orthonormalize", "1,0,0,0,1,0,0,0,1",
                    "0,0,0,0,0,0,0,0,0", "degenerate"},
         BadRowCase{"ZeroAxis", "axisangle", "1,0,0,0", "0,0,0,1", "zero axis"},
-        BadRowCase{"EmptyTime", "quat", "7,1,0,0,0", ",1,0,0,0", "field 1 (time) is empty",
-                   true},
+        BadRowCase{"EmptyTime", "quat", "7,1,0,0,0", ",1,0,0,0", "field 1 (time) is empty", true},
         BadRowCase{"TimeOnly", "quat", "7,1,0,0,0", "7",
                    "expected 5 fields (time, w, x, y, z), found 1", true}),
     [](const ::testing::TestParamInfo<BadRowCase>& p) { return p.param.name; });
@@ -532,9 +529,9 @@ TEST_F(CliTest, UnreachableServerFails) {
 TEST_F(CliTest, Describe) {
   ProcessResult r = Cli({"describe"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* part : {"orientd ", "Representations", "quat ", "w x y z", "xyzw", "euler",
-                           "ZYX", "R = Rz(a1)", "@ned", "world NED  body FRD", "@unity",
-                           "Limits: at most", "gimbal lock within"}) {
+  for (const char* part :
+       {"orientd ", "Representations", "quat ", "w x y z", "xyzw", "euler", "ZYX", "R = Rz(a1)",
+        "@ned", "world NED  body FRD", "@unity", "Limits: at most", "gimbal lock within"}) {
     EXPECT_THAT(r.out, HasSubstr(part));
   }
   r = Cli({"describe", "--json"});

@@ -71,9 +71,8 @@ TEST(ParseRow, KeepsTheTimeFieldVerbatim) {
 
 TEST(ParseRow, SaysWhatIsWrong) {
   ParsedRow row;
-  EXPECT_THAT(ParseRow("1,0,0", kQuat, &row),
-              StatusIs(absl::StatusCode::kInvalidArgument,
-                       "expected 4 fields (w, x, y, z), found 3"));
+  EXPECT_THAT(ParseRow("1,0,0", kQuat, &row), StatusIs(absl::StatusCode::kInvalidArgument,
+                                                       "expected 4 fields (w, x, y, z), found 3"));
   EXPECT_THAT(ParseRow("1,0,0,0", kQuatWithTime, &row),
               StatusIs(absl::StatusCode::kInvalidArgument,
                        "expected 5 fields (time, w, x, y, z), found 4"));

@@ -1,10 +1,9 @@
 // The C++ client library (OrientClient, ConvertStream) against the real orientd.
-#include "client/cpp/orient_client.h"
-
 #include <cmath>
 #include <memory>
 #include <string>
 
+#include "client/cpp/orient_client.h"
 #include "client/cpp/status.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -28,7 +27,8 @@ class ClientLibraryTest : public ::testing::Test {
     client::ClientOptions options;
     options.timeout = absl::Seconds(20);
     options.stream_timeout = absl::Seconds(30);
-    absl::StatusOr<client::OrientClient> c = client::OrientClient::Create(server_->address(), options);
+    absl::StatusOr<client::OrientClient> c =
+        client::OrientClient::Create(server_->address(), options);
     ASSERT_TRUE(c.ok()) << c.status();
     client_ = std::make_unique<client::OrientClient>(*std::move(c));
   }
@@ -74,13 +74,15 @@ TEST_F(ClientLibraryTest, DescribeAndHealth) {
 TEST_F(ClientLibraryTest, DeadlineAndUnavailable) {
   client::ClientOptions tight;
   tight.timeout = absl::Nanoseconds(1);
-  absl::StatusOr<client::OrientClient> hurried = client::OrientClient::Create(server_->address(), tight);
+  absl::StatusOr<client::OrientClient> hurried =
+      client::OrientClient::Create(server_->address(), tight);
   ASSERT_THAT(hurried.status(), IsOk());
   EXPECT_THAT(hurried->Describe().status(), StatusIs(absl::StatusCode::kDeadlineExceeded, ""));
 
   client::ClientOptions options;
   options.timeout = absl::Seconds(5);
-  absl::StatusOr<client::OrientClient> nowhere = client::OrientClient::Create("127.0.0.1:1", options);
+  absl::StatusOr<client::OrientClient> nowhere =
+      client::OrientClient::Create("127.0.0.1:1", options);
   ASSERT_THAT(nowhere.status(), IsOk());
   EXPECT_THAT(nowhere->Describe().status(), StatusIs(absl::StatusCode::kUnavailable, ""));
   EXPECT_THAT(client::OrientClient::Create("").status(),

@@ -33,10 +33,9 @@ class FakeOrientService final : public v1::OrientService::Service {
  public:
   explicit FakeOrientService(Fault fault) : fault_(fault) {}
 
-  grpc::Status ConvertStream(
-      grpc::ServerContext*,
-      grpc::ServerReaderWriter<v1::ConvertStreamResponse, v1::ConvertStreamRequest>* stream)
-      override {
+  grpc::Status ConvertStream(grpc::ServerContext*,
+                             grpc::ServerReaderWriter<v1::ConvertStreamResponse,
+                                                      v1::ConvertStreamRequest>* stream) override {
     v1::ConvertStreamRequest request;
     v1::ConvertStreamResponse held;  // kSwapThirdAndFourth: the third answer, sent late
     int count = 0;
@@ -63,8 +62,8 @@ class FakeOrientService final : public v1::OrientService::Service {
         case Fault::kShortThird:
           if (count == 3) {
             response.mutable_result()->set_sample_count(response.result().sample_count() - 1);
-            response.mutable_result()->mutable_values()->Truncate(
-                response.result().values_size() - 4);
+            response.mutable_result()->mutable_values()->Truncate(response.result().values_size() -
+                                                                  4);
           }
           break;
         case Fault::kNone:
@@ -191,8 +190,8 @@ TEST_F(LossTest, ShortAnswerIsDataLoss) {
 ProcessResult RunCli(const std::string& address) {
   std::string in;
   for (int i = 0; i < 20; ++i) in += "1,0,0,0\n";
-  return RunProcess({kOrientCliPath, "convert", "--server=" + address, "--from=quat",
-                     "--to=quat", "--batch_size=5", "--stream_timeout=30s"},
+  return RunProcess({kOrientCliPath, "convert", "--server=" + address, "--from=quat", "--to=quat",
+                     "--batch_size=5", "--stream_timeout=30s"},
                     in);
 }
 

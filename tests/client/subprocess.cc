@@ -115,8 +115,8 @@ ProcessResult RunProcess(const std::vector<std::string>& argv, const std::string
   if (in_fd >= 0) close(in_fd);
   close(out[0]);
   close(err[0]);
-  result.exit_code = Reap(pid, std::max(deadline - absl::Now(), absl::Seconds(1)),
-                          &result.timed_out);
+  result.exit_code =
+      Reap(pid, std::max(deadline - absl::Now(), absl::Seconds(1)), &result.timed_out);
   if (out_open || err_open) result.timed_out = true;
   return result;
 }
