@@ -4,7 +4,7 @@ BUILD_TYPE ?= RelWithDebInfo
 JOBS ?= $(shell nproc)
 LISTEN ?= 127.0.0.1:50051
 
-.PHONY: all deps configure build test run clean
+.PHONY: all deps configure build test run bench clean
 
 all: build
 
@@ -28,6 +28,11 @@ run: build
 	else \
 	  echo "orientd is not built yet (the service lands with issue #3)"; exit 1; \
 	fi
+
+# Benchmarks, with results to copy into docs/performance.md. Run on a quiet machine.
+bench: build
+	$(BUILD_DIR)/bin/orient_core_bench --benchmark_min_time=0.3 --benchmark_repetitions=3 \
+	  --benchmark_report_aggregates_only=true
 
 clean:
 	rm -rf $(BUILD_DIR)
