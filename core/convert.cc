@@ -68,51 +68,55 @@ absl::StatusOr<Converter> Converter::Create(absl::string_view from, absl::string
   return Create(f, t);
 }
 
-absl::Status Converter::ConvertBatch(absl::Span<const double> in, absl::Span<double> out,
-                                     absl::Span<SampleStatus> status) const {
+// The checks every batch entry point shares: a whole number of input samples, and outputs of
+// `out_per_sample` values and one status per sample. Returns the sample count.
+absl::StatusOr<size_t> Converter::CheckSizes(absl::Span<const double> in, size_t out_size,
+                                             size_t out_per_sample, size_t status_size) const {
   if (in.size() % in_width_ != 0) {
     return absl::InvalidArgumentError(absl::StrFormat(
         "expected a multiple of %d values (%s), got %d", in_width_, Context(from_),
         in.size()));
   }
   const size_t n = in.size() / in_width_;
-  if (out.size() != n * out_width_ || status.size() != n) {
+  if (out_size != n * out_per_sample || status_size != n) {
     return absl::InvalidArgumentError(absl::StrFormat(
         "output buffers for %d samples need %d values and %d statuses, got %d and %d", n,
-        n * out_width_, n, out.size(), status.size()));
+        n * out_per_sample, n, out_size, status_size));
   }
+  return n;
+}
+
+// Decodes `in` tile by tile into quaternions in `to`'s frame and hands each tile to `sink`
+// with its first sample's index and its size.
+template <typename Sink>
+void Converter::DecodeTiles(absl::Span<const double> in, size_t n,
+                            absl::Span<SampleStatus> status, Sink sink) const {
   const internal::Layout from = internal::MakeLayout(from_);
-  const internal::Layout to = internal::MakeLayout(to_);
   internal::QuatTile tile;
   for (size_t start = 0; start < n; start += internal::kTile) {
     const int m = static_cast<int>(std::min<size_t>(internal::kTile, n - start));
     internal::DecodeTile(from, in.data() + start * in_width_, m, &tile, &status[start]);
     if (change_) internal::ChangeFrameTile(change_->exact(), m, &tile);
-    internal::EncodeTile(to, tile, m, out.data() + start * out_width_, &status[start]);
+    sink(tile, start, m);
   }
+}
+
+absl::Status Converter::ConvertBatch(absl::Span<const double> in, absl::Span<double> out,
+                                     absl::Span<SampleStatus> status) const {
+  ORIENT_ASSIGN_OR_RETURN(const size_t n,
+                          CheckSizes(in, out.size(), out_width_, status.size()));
+  const internal::Layout to = internal::MakeLayout(to_);
+  DecodeTiles(in, n, status, [&](const internal::QuatTile& tile, size_t start, int m) {
+    internal::EncodeTile(to, tile, m, out.data() + start * out_width_, &status[start]);
+  });
   return absl::OkStatus();
 }
 
 absl::Status Converter::ToQuaternions(absl::Span<const double> in, absl::Span<double> q,
                                       absl::Span<SampleStatus> status) const {
-  if (in.size() % in_width_ != 0) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "expected a multiple of %d values (%s), got %d", in_width_, Context(from_),
-        in.size()));
-  }
-  const size_t n = in.size() / in_width_;
-  if (q.size() != 4 * n || status.size() != n) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "quaternion buffers for %d samples need %d values and %d statuses, got %d and %d", n,
-        4 * n, n, q.size(), status.size()));
-  }
-  const internal::Layout from = internal::MakeLayout(from_);
+  ORIENT_ASSIGN_OR_RETURN(const size_t n, CheckSizes(in, q.size(), 4, status.size()));
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  internal::QuatTile tile;
-  for (size_t start = 0; start < n; start += internal::kTile) {
-    const int m = static_cast<int>(std::min<size_t>(internal::kTile, n - start));
-    internal::DecodeTile(from, in.data() + start * in_width_, m, &tile, &status[start]);
-    if (change_) internal::ChangeFrameTile(change_->exact(), m, &tile);
+  DecodeTiles(in, n, status, [&](const internal::QuatTile& tile, size_t start, int m) {
     double* o = q.data() + 4 * start;
     for (int l = 0; l < m; ++l) {
       const bool ok = status[start + l].ok();
@@ -121,7 +125,7 @@ absl::Status Converter::ToQuaternions(absl::Span<const double> in, absl::Span<do
       o[4 * l + 2] = ok ? tile.y[l] : nan;
       o[4 * l + 3] = ok ? tile.z[l] : nan;
     }
-  }
+  });
   return absl::OkStatus();
 }
 

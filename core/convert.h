@@ -100,6 +100,11 @@ class Converter {
 
  private:
   Converter(Spec from, Spec to, std::optional<FrameChange> change);
+  absl::StatusOr<size_t> CheckSizes(absl::Span<const double> in, size_t out_size,
+                                    size_t out_per_sample, size_t status_size) const;
+  template <typename Sink>
+  void DecodeTiles(absl::Span<const double> in, size_t n, absl::Span<SampleStatus> status,
+                   Sink sink) const;
 
   Spec from_;
   Spec to_;
