@@ -35,6 +35,21 @@ const char* CodeName(grpc::StatusCode code) {
   }
 }
 
+// "samples_in=… samples_out=… errors=… (non_finite=2 timestamp_out_of_order=1) gimbal_locked=…
+// gaps=… skipped_grid_points=…", for the end-of-stream log line.
+std::string SummaryText(const StreamSummary& s) {
+  std::string kinds;
+  for (int kind = 1; kind < kSampleErrorKinds; ++kind) {
+    if (s.errors_by_kind[kind] == 0) continue;
+    absl::StrAppend(&kinds, kinds.empty() ? "" : " ",
+                    SampleErrorName(static_cast<SampleError>(kind)), "=", s.errors_by_kind[kind]);
+  }
+  return absl::StrFormat(
+      "samples_in=%d samples_out=%d errors=%d%s gimbal_locked=%d gaps=%d skipped_grid_points=%d",
+      s.samples_in, s.samples_out, s.errors(), kinds.empty() ? "" : absl::StrCat(" (", kinds, ")"),
+      s.gimbal_locked, s.gaps, s.skipped_grid_points);
+}
+
 }  // namespace
 
 ConvertStreamReactor::ConvertStreamReactor(grpc::CallbackServerContext* context,
@@ -103,12 +118,23 @@ void ConvertStreamReactor::Process() {
 absl::Status ConvertStreamReactor::Handle(Response* response) {
   ++requests_;
   const Request& req = request_;
-  const bool first = !converter_.has_value();
+  const bool first = !stream_.has_value();
   const bool changes_specs = req.has_from() || req.has_to();
   if (first && !(req.has_from() && req.has_to())) {
     return ForRequest(req.sequence(),
                       absl::InvalidArgumentError(
                           "the first request of a stream must set both from and to"));
+  }
+  if (!first && req.has_options()) {
+    return ForRequest(req.sequence(),
+                      absl::InvalidArgumentError(
+                          "options: set on a later request; stream options are set on the "
+                          "first request only (open a new stream to change them)"));
+  }
+  if (first && req.has_options()) {
+    absl::StatusOr<StreamOptions> o = StreamOptionsFromProto(req.options());
+    if (!o.ok()) return ForRequest(req.sequence(), o.status());
+    stream_options_ = *o;
   }
   if (changes_specs) {
     // A side not given keeps the spec in force.
@@ -119,40 +145,55 @@ absl::Status ConvertStreamReactor::Handle(Response* response) {
       if (!s.ok()) return ForRequest(req.sequence(), s.status());
       from = *std::move(s);
     } else {
-      from = converter_->from();
+      from = stream_->converter().from();
     }
     if (req.has_to()) {
       absl::StatusOr<Spec> s = SpecFromProto(req.to(), "to");
       if (!s.ok()) return ForRequest(req.sequence(), s.status());
       to = *std::move(s);
     } else {
-      to = converter_->to();
+      to = stream_->converter().to();
     }
     absl::StatusOr<Converter> c = Converter::Create(*from, *to);
     if (!c.ok()) return ForRequest(req.sequence(), c.status());
-    converter_.emplace(*std::move(c));
-    from_text_ = FormatSpec(converter_->from());
-    to_text_ = FormatSpec(converter_->to());
-    if (!first) ++spec_changes_;
+    if (first) {
+      absl::StatusOr<StreamConverter> s =
+          StreamConverter::Create(*std::move(c), stream_options_);
+      if (!s.ok()) return ForRequest(req.sequence(), s.status());
+      stream_.emplace(*std::move(s));
+    } else {
+      // Continuity and the interpolation anchor start afresh; timestamp order and the grid
+      // position carry on (stream.h).
+      stream_->SetConverter(*std::move(c));
+      ++spec_changes_;
+    }
+    from_text_ = FormatSpec(stream_->converter().from());
+    to_text_ = FormatSpec(stream_->converter().to());
   }
   if (!req.source_id().empty()) source_id_ = req.source_id();
   if (first) {
     logged_start_ = true;
-    Log("stream %d start peer=%s from=%s to=%s source_id=%s", id_, peer_, from_text_, to_text_,
-        source_id_.empty() ? "-" : source_id_);
+    Log("stream %d start peer=%s from=%s to=%s source_id=%s continuous=%d resample_hz=%g "
+        "max_gap_ns=%d",
+        id_, peer_, from_text_, to_text_, source_id_.empty() ? "-" : source_id_,
+        stream_options_.continuous ? 1 : 0, stream_options_.resample_hz,
+        stream_options_.max_gap_ns);
   }
 
   // Fields are set one by one, not by response->Clear(), which would free the result's
   // buffers that the next batch is meant to reuse.
   response->set_sequence(req.sequence());
   if (changes_specs) {
-    FillConversionInfo(*converter_, response->mutable_conversion());
+    FillConversionInfo(stream_->converter(), response->mutable_conversion());
   } else {
     response->clear_conversion();
   }
   response->set_source_id(source_id_);
-  absl::Status converted = batches_.Convert(*converter_, req.batch(), response->mutable_result());
+  absl::Status converted = batches_.ConvertStream(&*stream_, req.batch(),
+                                                  response->mutable_result(),
+                                                  response->mutable_gaps());
   if (!converted.ok()) return ForRequest(req.sequence(), converted);
+  FillStreamSummary(stream_->summary(), response->mutable_summary());
   return absl::OkStatus();
 }
 
@@ -234,9 +275,10 @@ void ConvertStreamReactor::OnDone() {
     const grpc::Status& end = end_.has_value() ? *end_ : grpc::Status::OK;
     if (!logged_start_) Log("stream %d start peer=%s (no valid first request)", id_, peer_);
     Log("stream %d end peer=%s from=%s to=%s spec_changes=%d requests=%d responses=%d "
-        "samples=%d errors=%d duration=%s status=%s%s%s",
+        "%s duration=%s status=%s%s%s",
         id_, peer_, from_text_.empty() ? "-" : from_text_, to_text_.empty() ? "-" : to_text_,
-        spec_changes_, requests_, responses_, batches_.samples(), batches_.errors(),
+        spec_changes_, requests_, responses_,
+        stream_.has_value() ? SummaryText(stream_->summary()) : "samples_in=0 samples_out=0",
         absl::FormatDuration(absl::Now() - start_),
         cancelled_ ? "CANCELLED" : CodeName(end.error_code()),
         cancelled_ || end.ok() ? "" : " message=", cancelled_ ? "" : end.error_message());

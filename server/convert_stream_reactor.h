@@ -19,7 +19,8 @@
 //
 // Ownership: gRPC creates the reactor through OrientService::ConvertStream and never deletes
 // it; OnDone, called once after every other reaction, deletes it. The object owns its request
-// buffer, the response slots, the converter and the stream's counters. It is registered with
+// buffer, the response slots, the stream's StreamConverter (its continuity, timestamp order,
+// resampling grid and summary — state of this stream alone, never shared) and its counters. It is registered with
 // the StreamRegistry from construction until OnDone, which is what lets shutdown reach it.
 //
 // Threads: reactions (OnReadDone, OnWriteDone, OnCancel) run on gRPC threads, possibly
@@ -52,6 +53,7 @@
 #include "absl/synchronization/mutex.h"
 #include "absl/time/time.h"
 #include "core/convert.h"
+#include "core/stream.h"
 #include "orient/v1/convert.pb.h"
 #include "server/proto_convert.h"
 #include "server/service_options.h"
@@ -86,7 +88,8 @@ class ConvertStreamReactor final
 
   // Runs on a WorkQueue thread: converts request_ into current_, then queues it.
   void Process();
-  // The conversion itself: specs (first or changed), source id, batch.
+  // The conversion itself: options (first request), specs (first or changed), source id,
+  // batch.
   absl::Status Handle(Response* response);
   // Starts the next read and write that the state allows, and returns the status to Finish
   // with (after mu_ is released) when the stream is over.
@@ -104,7 +107,8 @@ class ConvertStreamReactor final
   // file), and each hands over to the next through mu_, so these need no lock of their own.
   Request request_;
   Response* current_ = nullptr;  // the slot Process fills
-  std::optional<Converter> converter_;
+  std::optional<StreamConverter> stream_;  // set by the first valid request
+  StreamOptions stream_options_;           // from the first request
   BatchConverter batches_;
   std::string source_id_;
   std::string from_text_;  // canonical specs in force, for the logs

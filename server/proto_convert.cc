@@ -1,5 +1,6 @@
 #include "server/proto_convert.h"
 
+#include <algorithm>
 #include <string>
 #include <utility>
 
@@ -295,6 +296,8 @@ v1::SampleErrorCode SampleErrorCodeToProto(SampleError error) {
       return v1::SAMPLE_ERROR_CODE_MATRIX_DEGENERATE;
     case SampleError::kZeroAxis:
       return v1::SAMPLE_ERROR_CODE_ZERO_AXIS;
+    case SampleError::kTimestampOutOfOrder:
+      return v1::SAMPLE_ERROR_CODE_TIMESTAMP_OUT_OF_ORDER;
     default:
       // A kind this API version has no code for: the message still says what was wrong.
       break;
@@ -306,10 +309,35 @@ bool HasGimbalFlags(Representation r) {
   return r == Representation::kEuler || r == Representation::kYpr || r == Representation::kRpy;
 }
 
-absl::Status BatchConverter::Convert(const Converter& converter, const v1::SampleBatch& batch,
-                                     v1::BatchResult* result) {
+absl::StatusOr<StreamOptions> StreamOptionsFromProto(const v1::StreamOptions& options) {
+  StreamOptions o;
+  o.continuous = options.continuous();
+  o.resample_hz = options.resample_hz();
+  o.max_gap_ns = options.max_gap_ns();
+  absl::Status valid = ValidateStreamOptions(o);
+  if (!valid.ok()) return Prefixed("options", valid);
+  return o;
+}
+
+void FillStreamSummary(const StreamSummary& from, v1::StreamSummary* summary) {
+  summary->Clear();
+  summary->set_samples_in(from.samples_in);
+  summary->set_samples_out(from.samples_out);
+  summary->set_errors(from.errors());
+  for (int kind = 1; kind < kSampleErrorKinds; ++kind) {
+    if (from.errors_by_kind[kind] == 0) continue;
+    v1::SampleErrorCount* c = summary->add_errors_by_code();
+    c->set_code(SampleErrorCodeToProto(static_cast<SampleError>(kind)));
+    c->set_count(from.errors_by_kind[kind]);
+  }
+  summary->set_gimbal_locked(from.gimbal_locked);
+  summary->set_gaps(from.gaps);
+  summary->set_skipped_grid_points(from.skipped_grid_points);
+}
+
+absl::StatusOr<int> BatchConverter::CheckBatch(const Converter& converter,
+                                               const v1::SampleBatch& batch) const {
   const int k = converter.input_width();
-  const int m = converter.output_width();
   const int value_count = batch.values_size();
   if (k <= 0 || value_count % k != 0) {
     return absl::InvalidArgumentError(absl::StrFormat(
@@ -329,11 +357,89 @@ absl::Status BatchConverter::Convert(const Converter& converter, const v1::Sampl
         "batch.timestamps_ns: %d timestamps for %d samples; give none or one per sample",
         batch.timestamps_ns_size(), n));
   }
+  return n;
+}
+
+void BatchConverter::AddErrors(const Converter& converter, int n, v1::BatchResult* result) {
+  for (int i = 0; i < n; ++i) {
+    const SampleStatus& s = status_[i];
+    if (s.ok()) continue;
+    v1::SampleError* e = result->add_errors();
+    e->set_index(static_cast<uint32_t>(i));
+    e->set_code(SampleErrorCodeToProto(s.error));
+    e->set_message(std::string(converter.SampleToStatus(s).message()));
+    ++errors_;
+  }
+}
+
+absl::Status BatchConverter::CheckResultSize(int n, const v1::BatchResult& result) const {
+  // The result can outgrow the request (quat in, matrix out; resampling up). Leave 1 KiB for
+  // the envelope.
+  const int64_t bytes = static_cast<int64_t>(result.ByteSizeLong());
+  if (bytes + 1024 > max_result_bytes_) {
+    return absl::ResourceExhaustedError(absl::StrFormat(
+        "batch: the result of %d samples would be %d bytes, over this server's limit of %d "
+        "(--max_message_bytes); send smaller batches",
+        n, bytes, max_result_bytes_));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status BatchConverter::ConvertStream(
+    StreamConverter* stream, const v1::SampleBatch& batch, v1::BatchResult* result,
+    google::protobuf::RepeatedPtrField<v1::StreamGap>* gaps) {
+  const Converter& converter = stream->converter();
+  ORIENT_ASSIGN_OR_RETURN(const int n, CheckBatch(converter, batch));
+  if (stream->options().resample_hz > 0 && n > 0 && batch.timestamps_ns_size() == 0) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "batch.timestamps_ns: none for %d samples, but the stream resamples "
+        "(options.resample_hz %g) and needs one timestamp per sample",
+        n, stream->options().resample_hz));
+  }
+  ORIENT_RETURN_IF_ERROR(stream->Process(
+      absl::MakeConstSpan(batch.values().data(), batch.values_size()),
+      absl::MakeConstSpan(batch.timestamps_ns().data(), batch.timestamps_ns_size()),
+      &stream_out_));
+
+  const StreamOutput& o = stream_out_;
+  const int outputs = o.output_count;
+  result->Clear();  // keeps every repeated field's capacity
+  result->set_sample_count(n);
+  result->set_output_count(static_cast<uint32_t>(outputs));
+  result->mutable_values()->Resize(static_cast<int>(o.values.size()), 0.0);
+  std::copy(o.values.begin(), o.values.end(), result->mutable_values()->mutable_data());
+  if (HasGimbalFlags(converter.to().representation)) {
+    result->mutable_gimbal_lock()->Resize(outputs, false);
+    bool* flags = result->mutable_gimbal_lock()->mutable_data();
+    for (int i = 0; i < outputs; ++i) flags[i] = o.gimbal_lock[i];
+  }
+  result->mutable_timestamps_ns()->Resize(static_cast<int>(o.timestamps_ns.size()), 0);
+  std::copy(o.timestamps_ns.begin(), o.timestamps_ns.end(),
+            result->mutable_timestamps_ns()->mutable_data());
+  status_.assign(o.input_status.begin(), o.input_status.end());
+  AddErrors(converter, n, result);
+  gaps->Clear();
+  for (const Gap& g : o.gaps) {
+    v1::StreamGap* wire = gaps->Add();
+    wire->set_from_ns(g.from_ns);
+    wire->set_to_ns(g.to_ns);
+    wire->set_skipped_grid_points(g.skipped_grid_points);
+  }
+  samples_ += n;
+  return CheckResultSize(n, *result);
+}
+
+absl::Status BatchConverter::Convert(const Converter& converter, const v1::SampleBatch& batch,
+                                     v1::BatchResult* result) {
+  const int m = converter.output_width();
+  ORIENT_ASSIGN_OR_RETURN(const int n, CheckBatch(converter, batch));
+  const int value_count = batch.values_size();
 
   // Clear() keeps the capacity of every repeated field (and the cleared SampleError objects),
   // so a stream's later batches reuse the memory of its earlier ones.
   result->Clear();
   result->set_sample_count(n);
+  result->set_output_count(static_cast<uint32_t>(n));
   google::protobuf::RepeatedField<double>* out = result->mutable_values();
   out->Resize(n * m, 0.0);
   // Every status is written by ConvertBatch; starting from the default costs one pass and
@@ -343,33 +449,15 @@ absl::Status BatchConverter::Convert(const Converter& converter, const v1::Sampl
       absl::MakeConstSpan(batch.values().data(), value_count),
       absl::MakeSpan(out->mutable_data(), n * m), absl::MakeSpan(status_.data(), n)));
 
-  bool* gimbal = nullptr;
   if (HasGimbalFlags(converter.to().representation)) {
     result->mutable_gimbal_lock()->Resize(n, false);
-    gimbal = result->mutable_gimbal_lock()->mutable_data();
+    bool* gimbal = result->mutable_gimbal_lock()->mutable_data();
+    for (int i = 0; i < n; ++i) gimbal[i] = status_[i].gimbal_lock;
   }
-  for (int i = 0; i < n; ++i) {
-    const SampleStatus& s = status_[i];
-    if (gimbal != nullptr) gimbal[i] = s.gimbal_lock;
-    if (!s.ok()) {
-      v1::SampleError* e = result->add_errors();
-      e->set_index(static_cast<uint32_t>(i));
-      e->set_code(SampleErrorCodeToProto(s.error));
-      e->set_message(std::string(converter.SampleToStatus(s).message()));
-      ++errors_;
-    }
-  }
+  AddErrors(converter, n, result);
   *result->mutable_timestamps_ns() = batch.timestamps_ns();
   samples_ += n;
-  // The result can outgrow the request (quat in, matrix out). Leave 1 KiB for the envelope.
-  const int64_t bytes = static_cast<int64_t>(result->ByteSizeLong());
-  if (bytes + 1024 > max_result_bytes_) {
-    return absl::ResourceExhaustedError(absl::StrFormat(
-        "batch: the result of %d samples would be %d bytes, over this server's limit of %d "
-        "(--max_message_bytes); send smaller batches",
-        n, bytes, max_result_bytes_));
-  }
-  return absl::OkStatus();
+  return CheckResultSize(n, *result);
 }
 
 }  // namespace orient::server

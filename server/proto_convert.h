@@ -16,6 +16,7 @@
 #include "core/convert.h"
 #include "core/euler.h"
 #include "core/spec.h"
+#include "core/stream.h"
 #include "orient/v1/convert.pb.h"
 #include "orient/v1/spec.pb.h"
 #include "server/service_options.h"
@@ -44,6 +45,13 @@ v1::EulerKind EulerKindToProto(const EulerSequence& sequence);
 // The wire code of a core sample error.
 v1::SampleErrorCode SampleErrorCodeToProto(SampleError error);
 
+// Returns the core options of a wire StreamOptions. Errors (kInvalidArgument) name the field
+// and the value: "options.resample_hz -5: expected 0 (off) or a rate in (0, 1e9] Hz".
+absl::StatusOr<StreamOptions> StreamOptionsFromProto(const v1::StreamOptions& options);
+
+// Fills `summary` (cleared first) with the stream's running totals.
+void FillStreamSummary(const StreamSummary& from, v1::StreamSummary* summary);
+
 // True if the representation's outputs carry gimbal-lock flags (euler, ypr, rpy).
 bool HasGimbalFlags(Representation r);
 
@@ -66,6 +74,15 @@ class BatchConverter {
   absl::Status Convert(const Converter& converter, const v1::SampleBatch& batch,
                        v1::BatchResult* result);
 
+  // The same for one batch of a stream, through its StreamConverter (continuity, timestamp
+  // order, gaps, resampling): `result` gets the stream's outputs (one per input sample, or the
+  // grid points this batch completed), the errors indexed by input sample, and `gaps` (cleared
+  // first) the gaps that ended in this batch. Errors as Convert, plus kInvalidArgument for a
+  // resampling stream's batch without timestamps. The stream's counters are its summary().
+  absl::Status ConvertStream(StreamConverter* stream, const v1::SampleBatch& batch,
+                             v1::BatchResult* result,
+                             google::protobuf::RepeatedPtrField<v1::StreamGap>* gaps);
+
   // Samples and rejected samples over every Convert call (for the stream's log line).
   int64_t samples() const { return samples_; }
   int64_t errors() const { return errors_; }
@@ -73,7 +90,14 @@ class BatchConverter {
  private:
   int max_batch_;
   int64_t max_result_bytes_;
+  // Checks the batch's counts against the input width (the errors Convert documents).
+  absl::StatusOr<int> CheckBatch(const Converter& converter, const v1::SampleBatch& batch) const;
+  // Appends a SampleError per rejected sample of status_[0, n).
+  void AddErrors(const Converter& converter, int n, v1::BatchResult* result);
+  absl::Status CheckResultSize(int n, const v1::BatchResult& result) const;
+
   std::vector<SampleStatus> status_;  // one per sample, capacity kept between batches
+  StreamOutput stream_out_;           // ConvertStream's output, capacity kept between batches
   int64_t samples_ = 0;
   int64_t errors_ = 0;
 };

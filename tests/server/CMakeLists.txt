@@ -26,6 +26,9 @@ orient_server_test(convert_stream_test)
 orient_server_test(describe_test)
 orient_server_test(health_test)
 orient_server_test(shutdown_test)
+orient_server_test(stream_options_test)
+target_compile_definitions(server_stream_options_test PRIVATE
+  ORIENT_TEST_EXAMPLE_DATA="${PROJECT_SOURCE_DIR}/client/examples/data")
 
 # The server library's pieces, without a running server.
 add_executable(server_lib_test server_lib_test.cc)
