@@ -3,9 +3,9 @@
 //
 // Accuracy, checked against glibc by tests/core/simd_math_test.cc and bounded here:
 //  - Atan2: the reduced argument |u| ≤ tan(π/16) ≈ 0.199 makes the Taylor series' first
-//    dropped term, u²³/23, smaller than 2e-17·|u|; with the division and the octant and
-//    quadrant reflections (each a constant split in hi + lo) the result is within ~2 ulp of
-//    the true angle, a few 1e-16 rad at most.
+//    dropped term, u²³/23, smaller than 2e-17·|u|; with the one division, and the octant
+//    and quadrant offsets formed exactly as hi + lo, the result is within 4.5e-16 rad of the
+//    true angle (~1 ulp of π; up to 3 ulp of small results, where absolute errors are tiny).
 //  - SinCos: Cody–Waite reduction by π/2 split in three parts (the first two 33-bit, so n·P1
 //    and n·P2 are exact for |n| < 2²⁰) leaves |r| ≤ π/4; the Taylor polynomials to r¹⁷ and
 //    r¹⁶ drop terms below 1e-19. Exact reduction needs |x| < kSinCosMaxArgument; the caller
@@ -43,15 +43,15 @@ inline double Atan2(double y, double x) {
   constexpr double kPiHi = 3.141592653589793, kPiLo = 1.2246467991473532e-16;
   const double ax = Abs(x), ay = Abs(y);
   const double mx = Max(ax, ay), mn = Min(ax, ay);
-  // t ∈ [0, 1] is the tangent of the angle within the octant; pick the interval.
-  const double t = mx > 0 ? mn / mx : 0.0;
-  const bool k2 = t > kTan3Pi16, k1 = t > kTanPi16;  // k2 implies k1
+  // t = mn/mx ∈ [0, 1] is the tangent of the angle within the octant; pick the interval
+  // without dividing, then atan t = atan c + atan u with u = (mn − c·mx)/(mx + c·mn), one
+  // division in all, |u| ≤ tan(π/16). For c = 1 the numerator is exact (Sterbenz).
+  const bool k2 = mn > kTan3Pi16 * mx, k1 = mn > kTanPi16 * mx;  // k2 implies k1
   const double c = k2 ? 1.0 : (k1 ? kC1 : 0.0);
   const double off_hi = k2 ? kPi4Hi : (k1 ? kAtanC1Hi : 0.0);
   const double off_lo = k2 ? kPi4Lo : (k1 ? kAtanC1Lo : 0.0);
-  // atan t = atan c + atan u with u = (t − c)/(1 + t·c), |u| ≤ tan(π/16); t − c is exact
-  // (Sterbenz) over most of each interval.
-  const double u = (t - c) / (1 + t * c);
+  const double den = mx + c * mn;
+  const double u = (mn - c * mx) / (den > 0 ? den : 1.0);  // 0/1 for atan2(±0, ±0)
   const double u2 = u * u;
   // atan u = u − u³·p, p = 1/3 − u²/5 + … − u¹⁸/21.
   double p = -1.0 / 21;

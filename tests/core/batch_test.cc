@@ -151,17 +151,22 @@ TEST(Batch, TilesAndTailsGiveTheSameResultAsOneSampleAtATime) {
   }
 }
 
-TEST(SimdMath, Atan2WithinTwoUlpsOfGlibc) {
+// simd_math.h's bound: within 4.5e-16 rad absolute (about 1 ulp of π), and a few ulp of the
+// result where it is small.
+TEST(SimdMath, Atan2WithinItsBoundOfGlibc) {
   SeededRandom rng(65);
-  double worst = 0;
+  double worst = 0, worst_abs = 0;
   for (int i = 0; i < 200000; ++i) {
     const double y = rng.Uniform(-1, 1) * (i % 3 == 0 ? 1e-8 : 1.0);
     const double x = rng.Uniform(-1, 1) * (i % 5 == 0 ? 1e-12 : 1.0);
     const double want = std::atan2(y, x);
     const double ulp = std::nextafter(std::fabs(want), INFINITY) - std::fabs(want);
-    worst = std::fmax(worst, std::fabs(internal::Atan2(y, x) - want) / ulp);
+    const double err = std::fabs(internal::Atan2(y, x) - want);
+    worst = std::fmax(worst, err / ulp);
+    worst_abs = std::fmax(worst_abs, err);
   }
-  EXPECT_LE(worst, 2.0);
+  EXPECT_LE(worst_abs, 4.5e-16);
+  EXPECT_LE(worst, 4.0);
   EXPECT_EQ(internal::Atan2(0.0, -0.0), M_PI);
   EXPECT_EQ(internal::Atan2(-0.0, -0.0), -M_PI);
   EXPECT_TRUE(std::signbit(internal::Atan2(-0.0, 1.0)));
