@@ -6,7 +6,9 @@
 array([[90.,  0.,  0.]])
 
 The public API: :class:`Client` (``convert``, ``stream``, ``describe``, ``health``), the result
-types :class:`StreamResult`, :class:`SampleError`, :class:`ConversionInfo`, :class:`Batch`,
+types :class:`StreamResult` (with :class:`Gap` and :class:`StreamSummary` for streams with
+``continuous`` / ``resample_hz`` / ``max_gap_s``), :class:`SampleError`,
+:class:`ConversionInfo`, :class:`Batch`,
 and the errors, all :class:`OrientError` carrying the gRPC status code and the server's
 message. Conventions: docs/conventions.md.
 """
@@ -24,7 +26,7 @@ from orient.errors import (
     ResourceExhaustedError,
     UnavailableError,
 )
-from orient.results import Batch, ConversionInfo, SampleError, StreamResult
+from orient.results import Batch, ConversionInfo, Gap, SampleError, StreamResult, StreamSummary
 
 __version__ = "0.1.0"
 
@@ -34,6 +36,8 @@ __all__ = [
     "ConversionInfo",
     "SampleError",
     "StreamResult",
+    "StreamSummary",
+    "Gap",
     "OrientError",
     "InvalidArgumentError",
     "BadSamplesError",

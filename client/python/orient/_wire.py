@@ -12,7 +12,7 @@ import numpy as np
 
 from orient._proto import convert_pb2, spec_pb2
 from orient.errors import invalid_argument
-from orient.results import ConversionInfo, SampleError
+from orient.results import ConversionInfo, Gap, SampleError, StreamSummary
 
 # The enum's names, e.g. SAMPLE_ERROR_CODE_NON_FINITE, from the generated descriptor.
 _SAMPLE_ERROR_NAMES = convert_pb2.SampleErrorCode
@@ -71,9 +71,14 @@ def fill_batch(
         batch.timestamps_ns.extend(timestamps.tolist())
 
 
+def output_count(result: convert_pb2.BatchResult) -> int:
+    """Returns the number of output rows: output_count, or N from a server that predates it."""
+    return result.output_count or result.sample_count
+
+
 def result_values(result: convert_pb2.BatchResult, m: int) -> np.ndarray:
-    """Returns the result's values as an (N, m) array (NaN rows for rejected samples)."""
-    n = result.sample_count
+    """Returns the result's values as an (M, m) array (NaN rows for rejected samples)."""
+    n = output_count(result)
     values = np.array(result.values, dtype=np.float64)
     return values.reshape(n, m) if n else np.empty((0, m))
 
@@ -82,7 +87,7 @@ def result_gimbal(result: convert_pb2.BatchResult) -> np.ndarray:
     """Returns N gimbal-lock flags (all False when the output is not Euler angles)."""
     if len(result.gimbal_lock):
         return np.array(result.gimbal_lock, dtype=bool)
-    return np.zeros(result.sample_count, dtype=bool)
+    return np.zeros(output_count(result), dtype=bool)
 
 
 def result_timestamps(result: convert_pb2.BatchResult) -> Optional[np.ndarray]:
@@ -98,6 +103,52 @@ def sample_errors(result: convert_pb2.BatchResult, offset: int = 0) -> List[Samp
         SampleError(index=offset + e.index, code=_error_name(e.code), message=e.message)
         for e in result.errors
     ]
+
+
+def gaps(response: convert_pb2.ConvertStreamResponse) -> List[Gap]:
+    """Returns the gaps a stream response reports."""
+    return [Gap(g.from_ns, g.to_ns, g.skipped_grid_points) for g in response.gaps]
+
+
+def summary(response: convert_pb2.ConvertStreamResponse) -> Optional[StreamSummary]:
+    """Returns a stream response's running totals (None from a server that predates them)."""
+    if not response.HasField("summary"):
+        return None
+    s = response.summary
+    return StreamSummary(
+        samples_in=s.samples_in,
+        samples_out=s.samples_out,
+        errors=s.errors,
+        errors_by_code={_error_name(c.code): c.count for c in s.errors_by_code},
+        gimbal_locked=s.gimbal_locked,
+        gaps=s.gaps,
+        skipped_grid_points=s.skipped_grid_points,
+    )
+
+
+def stream_options(
+    continuous: bool, resample_hz: Optional[float], max_gap_s: Optional[float],
+    max_gap_ns: Optional[int],
+) -> Optional[convert_pb2.StreamOptions]:
+    """Returns the wire StreamOptions for Client.stream's keywords, or None when all are off.
+    Raises InvalidArgumentError for both max_gap_s and max_gap_ns, or a non-integer
+    max_gap_ns."""
+    if max_gap_s is not None and max_gap_ns is not None:
+        raise invalid_argument("max_gap_s and max_gap_ns: give one or the other")
+    gap = 0
+    if max_gap_ns is not None:
+        if isinstance(max_gap_ns, bool) or not isinstance(max_gap_ns, (int, np.integer)):
+            raise invalid_argument(f"max_gap_ns {max_gap_ns!r}: expected an integer (ns)")
+        gap = int(max_gap_ns)
+    elif max_gap_s is not None:
+        gap = int(round(float(max_gap_s) * 1e9))
+        if max_gap_s < 0:
+            gap = min(gap, -1)  # the server names the negative value
+    if not continuous and not resample_hz and gap == 0:
+        return None
+    return convert_pb2.StreamOptions(
+        continuous=bool(continuous), resample_hz=float(resample_hz or 0), max_gap_ns=gap
+    )
 
 
 def _error_name(code: int) -> str:

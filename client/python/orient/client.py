@@ -193,6 +193,10 @@ class Client:
         *,
         source_id: str = "",
         timeout: Optional[float] = None,
+        continuous: bool = False,
+        resample_hz: Optional[float] = None,
+        max_gap_s: Optional[float] = None,
+        max_gap_ns: Optional[int] = None,
     ) -> Iterator[StreamResult]:
         """Converts a stream of batches over one bidirectional ConvertStream call.
 
@@ -206,12 +210,35 @@ class Client:
         Options: ``source_id`` (an id of the data's source, echoed back); ``timeout``, the
         deadline in seconds of the whole stream (None: no deadline).
 
+        Per-stream state (orient.v1 StreamOptions, fixed for the whole stream):
+
+        - ``continuous``: quaternion outputs keep the hemisphere of the previous output (no
+          sign flips); Euler angles are unwrapped against the previous output (no 2π jumps at
+          ±180°, they may leave their canonical ranges) and held steady through gimbal lock
+          (the third angle keeps its value, the first takes the rest).
+        - ``resample_hz``: output at exactly this rate on the grid t_k = round(k·1e9/F) ns of
+          the timestamps' own clock, by slerp between the two input samples around each grid
+          point. Needs ``timestamps_ns`` on every batch. Each result then holds the grid
+          outputs its batch completed (``values``/``timestamps_ns``, any number of rows), while
+          ``errors`` index the batch's input samples.
+        - ``max_gap_s`` (seconds) or ``max_gap_ns`` (integer nanoseconds), not both: a step
+          between good samples longer than this is reported in ``StreamResult.gaps`` and never
+          resampled across.
+
+        Timestamps must increase strictly over the stream: a sample whose timestamp is not after
+        the previous good one gets a ``SAMPLE_ERROR_CODE_TIMESTAMP_OUT_OF_ORDER`` error and the
+        stream goes on. Every result carries ``summary``, the stream's running totals (samples
+        in and out, errors by code, gimbal-locked outputs, gaps); the last one's is the
+        stream's.
+
         Nothing is lost silently: every result is checked to answer its batch, by sequence
         number, in order, with one row per sample; a stream that ends early or answers out of
         order raises :class:`DataLossError`. A bad spec raises :class:`InvalidArgumentError`
         (the stream ends there); leaving the loop early cancels the stream.
         """
         self._check_open()
+        options = _wire.stream_options(continuous, resample_hz, max_gap_s, max_gap_ns)
+        resampling = bool(resample_hz)
         pending: Deque[Tuple[int, int, int, bool]] = collections.deque()
         lock = threading.Lock()
         failure: List[BaseException] = []
@@ -231,6 +258,8 @@ class Client:
                         new_from, new_to = new_from or from_spec, new_to or to_spec
                         if source_id:
                             request.source_id = source_id
+                        if options is not None:
+                            request.options.CopyFrom(options)
                     if new_from:
                         getattr(request, "from").CopyFrom(_wire.spec(new_from))
                     if new_to:
@@ -279,7 +308,10 @@ class Client:
                         f"({' '.join(info.input_value_names)})"
                     )
                 result = response.result
-                if result.sample_count != n or len(result.values) != n * info.output_width:
+                outputs = _wire.output_count(result)
+                if result.sample_count != n or (not resampling and outputs != n) or len(
+                    result.values
+                ) != outputs * info.output_width:
                     raise DataLossError(
                         grpc.StatusCode.DATA_LOSS,
                         f"ConvertStream: the answer to batch {sequence} holds "
@@ -294,6 +326,9 @@ class Client:
                     timestamps_ns=_wire.result_timestamps(result),
                     conversion=conversion,
                     source_id=response.source_id,
+                    input_count=n,
+                    gaps=_wire.gaps(response),
+                    summary=_wire.summary(response),
                 )
             finished = True
         finally:

@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import List, Optional
+from typing import Dict, List, Optional
 
 import numpy as np
 
-__all__ = ["SampleError", "ConversionInfo", "Batch", "StreamResult"]
+__all__ = ["SampleError", "ConversionInfo", "Batch", "Gap", "StreamSummary", "StreamResult"]
 
 
 @dataclass(frozen=True)
@@ -51,6 +51,41 @@ class Batch:
     to_spec: Optional[str] = None
 
 
+@dataclass(frozen=True)
+class Gap:
+    """A step between two consecutive good samples of a stream longer than its ``max_gap``.
+
+    ``from_ns`` / ``to_ns`` are the timestamps (ns) of the good samples before and after it;
+    ``skipped_grid_points`` is, when resampling, how many grid points in between were not
+    output (never invented), else 0.
+    """
+
+    from_ns: int
+    to_ns: int
+    skipped_grid_points: int = 0
+
+
+@dataclass(frozen=True)
+class StreamSummary:
+    """A stream's running totals up to and including one result (the last result's summary is
+    the whole stream's).
+
+    ``samples_in``: input samples (good and bad); ``samples_out``: outputs (grid points when
+    resampling); ``errors``: rejected input samples, and ``errors_by_code`` the same by wire
+    code name (e.g. ``{"SAMPLE_ERROR_CODE_TIMESTAMP_OUT_OF_ORDER": 2}``); ``gimbal_locked``:
+    outputs flagged locked; ``gaps``: gaps reported; ``skipped_grid_points``: grid points not
+    output.
+    """
+
+    samples_in: int = 0
+    samples_out: int = 0
+    errors: int = 0
+    errors_by_code: Dict[str, int] = field(default_factory=dict)
+    gimbal_locked: int = 0
+    gaps: int = 0
+    skipped_grid_points: int = 0
+
+
 @dataclass
 class StreamResult:
     """The answer to one batch of a stream, in input order.
@@ -60,6 +95,12 @@ class StreamResult:
     the output is Euler angles: see docs/conventions.md §3); ``timestamps_ns`` is the batch's
     timestamps, or None; ``conversion`` is set on the first result and whenever a batch changed
     the specs.
+
+    When the stream resamples (``resample_hz``), ``values``, ``gimbal_lock`` and
+    ``timestamps_ns`` are the M grid outputs this batch completed (M may be more or fewer than
+    the batch's n samples, or 0), while ``errors`` (and :attr:`good`) still index the batch's
+    ``input_count`` input samples. ``gaps`` lists the gaps that ended in this batch;
+    ``summary`` the stream's running totals.
     """
 
     sequence: int
@@ -69,6 +110,9 @@ class StreamResult:
     timestamps_ns: Optional[np.ndarray] = None
     conversion: Optional[ConversionInfo] = None
     source_id: str = ""
+    input_count: Optional[int] = None
+    gaps: List[Gap] = field(default_factory=list)
+    summary: Optional[StreamSummary] = None
 
     @property
     def ok(self) -> bool:
@@ -77,8 +121,9 @@ class StreamResult:
 
     @property
     def good(self) -> np.ndarray:
-        """A bool mask of the samples that converted."""
-        mask = np.ones(self.values.shape[0], dtype=bool)
+        """A bool mask of the batch's input samples that converted."""
+        n = self.values.shape[0] if self.input_count is None else self.input_count
+        mask = np.ones(n, dtype=bool)
         for e in self.errors:
             mask[e.index] = False
         return mask
