@@ -4,7 +4,7 @@ BUILD_TYPE ?= RelWithDebInfo
 JOBS ?= $(shell nproc)
 LISTEN ?= 127.0.0.1:50051
 
-.PHONY: all deps configure build test run bench clean
+.PHONY: all deps configure build test run bench clean test-sanitize fuzz
 
 all: build
 
@@ -33,6 +33,7 @@ run: build
 bench: build
 	$(BUILD_DIR)/bin/orient_core_bench --benchmark_min_time=0.3 --benchmark_repetitions=3 \
 	  --benchmark_report_aggregates_only=true
+	$(BUILD_DIR)/bin/orient_load --seconds=2
 
 clean:
 	rm -rf $(BUILD_DIR)
@@ -41,3 +42,28 @@ clean:
 .PHONY: demo
 demo: build
 	@bash client/examples/demo.sh $(BUILD_DIR)
+
+# The whole ctest suite under ASan + UBSan (float-divide-by-zero and float-cast-overflow
+# included, every report fatal), in its own build dir. See docs/reliability.md.
+SANITIZE_DIR ?= build-sanitize
+test-sanitize: deps
+	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DORIENT_SANITIZE=ON
+	cmake --build $(SANITIZE_DIR) -j $(JOBS)
+	cd $(SANITIZE_DIR) && \
+	  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1 \
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --output-on-failure -j $(JOBS)
+
+# Each libFuzzer target (tests/fuzz) for FUZZ_SECONDS, built by clang with ASan + UBSan in
+# its own build dir; prints executions and coverage. See docs/reliability.md.
+FUZZ_DIR ?= build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS ?= spec csv convert
+# clang and libFuzzer are not in scripts/install-deps.sh (`make test` replays the corpus with
+# g++); on Debian: apt-get install clang libclang-rt-14-dev.
+fuzz: deps
+	@command -v clang++ >/dev/null || { echo "make fuzz needs clang++ (apt-get install clang libclang-rt-14-dev)"; exit 1; }
+	cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+	  -DORIENT_FUZZ=ON
+	cmake --build $(FUZZ_DIR) -j $(JOBS) --target orient_fuzzers
+	bash tests/fuzz/run.sh $(FUZZ_DIR) $(FUZZ_SECONDS) $(FUZZ_TARGETS)

@@ -16,3 +16,21 @@ if(BUILD_TESTING)
   add_test(NAME orient_core_bench_runs
            COMMAND orient_core_bench --benchmark_min_time=0.001 --benchmark_filter=.)
 endif()
+
+# The service benchmark: orient_load drives orientd and the echo baseline orient_echo.
+if(TARGET orientd)
+  add_executable(orient_echo echo_server.cc)
+  target_link_libraries(orient_echo PRIVATE orient::proto absl::flags absl::flags_parse
+                        orient::warnings)
+  add_executable(orient_load load.cc)
+  target_link_libraries(orient_load PRIVATE orient::proto absl::flags absl::flags_parse
+                        absl::flags_usage absl::str_format absl::strings orient::warnings)
+  target_compile_definitions(orient_load PRIVATE
+    ORIENT_LOAD_ORIENTD="$<TARGET_FILE:orientd>" ORIENT_LOAD_ECHO="$<TARGET_FILE:orient_echo>")
+  add_dependencies(orient_load orientd orient_echo)
+  if(BUILD_TESTING)
+    # Not a timing check: proves the load tool and the echo baseline still run end to end.
+    add_test(NAME orient_load_runs
+             COMMAND orient_load --seconds=0.05 --batch=16 --streams=2 --json)
+  endif()
+endif()
