@@ -38,6 +38,7 @@ target_link_libraries(orient_client
 add_library(orient_cli_lib
   convert_command.cc
   csv.cc
+  time_column.cc
   info_commands.cc
 )
 add_library(orient::cli ALIAS orient_cli_lib)

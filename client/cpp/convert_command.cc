@@ -1,7 +1,9 @@
 #include "client/cpp/convert_command.h"
 
+#include <cmath>
 #include <cstdint>
 #include <deque>
+#include <limits>
 #include <optional>
 #include <string>
 #include <thread>
@@ -10,7 +12,9 @@
 
 #include "absl/base/thread_annotations.h"
 #include "absl/status/status.h"
+#include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
+#include "absl/strings/strip.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/synchronization/mutex.h"
@@ -20,6 +24,7 @@
 #include "client/cpp/csv.h"
 #include "client/cpp/exit_codes.h"
 #include "client/cpp/status.h"
+#include "client/cpp/time_column.h"
 
 namespace orient::cli {
 namespace {
@@ -28,6 +33,7 @@ namespace {
 struct Row {
   int64_t line = 0;
   std::string time;   // the time field (time_column only)
+  int64_t time_ns = 0;  // the time as a timestamp (SendsTimestamps only)
   std::string error;  // non-empty: rejected here, so not sent
 };
 
@@ -140,8 +146,23 @@ class Feeder {
       }
     } else {
       row.time = std::move(parsed_.time);
-      values_.insert(values_.end(), parsed_.values.begin(), parsed_.values.end());
-      batch_.rows.push_back(std::move(row));
+      absl::Status timed = absl::OkStatus();
+      if (timestamps_) {
+        timed = ParseTime(row.time, options_.time_unit.value_or(TimeUnit::kNanoseconds),
+                          &row.time_ns);
+      }
+      if (!timed.ok()) {
+        row.error = absl::StrCat("field 1 (time): ", timed.message());
+        batch_.rows.push_back(std::move(row));
+        if (options_.on_error == OnError::kFail) {
+          Flush();
+          return false;
+        }
+      } else {
+        values_.insert(values_.end(), parsed_.values.begin(), parsed_.values.end());
+        if (timestamps_) times_.push_back(row.time_ns);
+        batch_.rows.push_back(std::move(row));
+      }
     }
     if (static_cast<int>(batch_.rows.size()) >= options_.batch_size) return Flush();
     return true;
@@ -153,9 +174,11 @@ class Feeder {
     if (!queue_->WaitForRoom()) return false;
     v1::ConvertStreamRequest request;
     request.mutable_batch()->mutable_values()->Add(values_.begin(), values_.end());
+    request.mutable_batch()->mutable_timestamps_ns()->Add(times_.begin(), times_.end());
     queue_->Push(std::move(batch_));
     batch_ = Batch();
     values_.clear();
+    times_.clear();
     return stream_->Send(std::move(request)).ok();
   }
 
@@ -164,8 +187,10 @@ class Feeder {
   LineReader* lines_;
   client::ConvertStream* stream_;
   BatchQueue* queue_;
+  const bool timestamps_ = SendsTimestamps(options_);
   Batch batch_;
   std::vector<double> values_;
+  std::vector<int64_t> times_;
   ParsedRow parsed_;
   int64_t number_read_ = 0;
 };
@@ -175,6 +200,21 @@ std::string LineList(const std::vector<int64_t>& lines, int64_t total) {
   std::string s = absl::StrJoin(lines, ", ");
   if (total > static_cast<int64_t>(lines.size())) absl::StrAppend(&s, ", …");
   return s;
+}
+
+// "samples_in=… samples_out=… errors=… (timestamp_out_of_order=2) gimbal_locked=… gaps=…".
+std::string SummaryLine(const v1::StreamSummary& s) {
+  std::string kinds;
+  for (const v1::SampleErrorCount& c : s.errors_by_code()) {
+    std::string name = absl::AsciiStrToLower(v1::SampleErrorCode_Name(c.code()));
+    absl::string_view short_name = name;
+    absl::ConsumePrefix(&short_name, "sample_error_code_");
+    absl::StrAppend(&kinds, kinds.empty() ? "" : " ", short_name, "=", c.count());
+  }
+  return absl::StrCat("samples_in=", s.samples_in(), " samples_out=", s.samples_out(),
+                      " errors=", s.errors(), kinds.empty() ? "" : absl::StrCat(" (", kinds, ")"),
+                      " gimbal_locked=", s.gimbal_locked(), " gaps=", s.gaps(),
+                      " skipped_grid_points=", s.skipped_grid_points());
 }
 
 }  // namespace
@@ -189,6 +229,13 @@ int RunConvert(const client::OrientClient& client, const ConvertOptions& options
   first.mutable_from()->set_text(options.from);
   first.mutable_to()->set_text(options.to);
   if (!options.source_id.empty()) first.set_source_id(options.source_id);
+  const bool resampling = options.resample_hz > 0;
+  const TimeUnit unit = options.time_unit.value_or(TimeUnit::kNanoseconds);
+  if (options.continuous || resampling || options.max_gap_s > 0) {
+    first.mutable_options()->set_continuous(options.continuous);
+    first.mutable_options()->set_resample_hz(options.resample_hz);
+    first.mutable_options()->set_max_gap_ns(std::llround(options.max_gap_s * 1e9));
+  }
   (void)stream->Send(std::move(first));  // a failure shows in Read
   v1::ConvertStreamResponse response;
   absl::StatusOr<bool> got = stream->Read(&response);
@@ -261,6 +308,11 @@ int RunConvert(const client::OrientClient& client, const ConvertOptions& options
 
   absl::Status status;
   std::vector<int> error_of;
+  v1::StreamSummary summary = response.summary();
+  int64_t gaps_noted = 0;
+  int64_t last_good_ns = std::numeric_limits<int64_t>::min();  // resampling: the last good row
+  bool stopped_at_bad = false;
+  constexpr int kNotedGaps = 10;
   while (true) {
     absl::StatusOr<bool> next = stream->Read(&response);
     if (!next.ok()) {
@@ -276,6 +328,19 @@ int RunConvert(const client::OrientClient& client, const ConvertOptions& options
     }
     if (queue.stopped()) continue;  // stopped at a bad row: drain the rest unwritten
     const v1::BatchResult& result = response.result();
+    summary = response.summary();
+    for (const v1::StreamGap& g : response.gaps()) {
+      if (gaps_noted++ >= kNotedGaps) break;
+      if (progress_shown) err << "\n";
+      progress_shown = false;
+      err << cmd << ": note: gap of " << FormatTime(g.to_ns() - g.from_ns(), TimeUnit::kSeconds)
+          << " s from time " << FormatTime(g.from_ns(), unit) << " to "
+          << FormatTime(g.to_ns(), unit);
+      if (g.skipped_grid_points() > 0) {
+        err << " (" << g.skipped_grid_points() << " grid points not output)";
+      }
+      err << "\n";
+    }
     error_of.assign(result.sample_count(), -1);
     for (int e = 0; e < result.errors_size(); ++e) error_of[result.errors(e).index()] = e;
     const bool has_flags = result.gimbal_lock_size() > 0;
@@ -291,6 +356,9 @@ int RunConvert(const client::OrientClient& client, const ConvertOptions& options
         }
         if (error_of[i] >= 0) {
           report(row.line, result.errors(error_of[i]).message());
+        } else if (resampling) {
+          last_good_ns = row.time_ns;
+          continue;  // the grid rows are written below
         } else {
           if (has_flags && result.gimbal_lock(i)) {
             ++gimbal;
@@ -304,12 +372,27 @@ int RunConvert(const client::OrientClient& client, const ConvertOptions& options
       }
       if (options.on_error == OnError::kFail) {
         queue.Stop();
+        stopped_at_bad = true;
         break;
       }
     }
     if (!status.ok()) {
       stream->Cancel();
       break;
+    }
+    if (resampling) {
+      // The grid rows this batch completed, each led by its grid time in the input's unit.
+      // After a stop at a bad row the rows before it are still complete: they precede it.
+      const int outputs = static_cast<int>(result.output_count());
+      const bool flags = result.gimbal_lock_size() == outputs && outputs > 0;
+      for (int j = 0; j < outputs; ++j) {
+        if (stopped_at_bad && result.timestamps_ns(j) > last_good_ns) break;
+        if (flags && result.gimbal_lock(j)) ++gimbal;
+        writer.WriteRow(options.time_column ? FormatTime(result.timestamps_ns(j), unit) : "",
+                        options.time_column,
+                        absl::MakeConstSpan(result.values().data() + j * m, m));
+        ++written;
+      }
     }
     if (show_progress && absl::Now() - last_progress > absl::Milliseconds(250) &&
         absl::Now() - start > absl::Seconds(1)) {
@@ -336,11 +419,16 @@ int RunConvert(const client::OrientClient& client, const ConvertOptions& options
     err << cmd << ": writing the output failed after " << written << " rows\n";
     return kExitFailure;
   }
-  if (gimbal > 0) {
+  if (gimbal > 0 && !resampling) {
     err << cmd << ": note: " << gimbal << " row" << (gimbal == 1 ? " was" : "s were")
-        << " gimbal-locked (third angle set to 0, the rotation kept in the first): line"
-        << (gimbal == 1 ? " " : "s ") << LineList(gimbal_lines, gimbal) << "\n";
+        << " gimbal-locked (" << (options.continuous ? "third angle held" : "third angle set to 0")
+        << ", the rotation kept in the first): line" << (gimbal == 1 ? " " : "s ")
+        << LineList(gimbal_lines, gimbal) << "\n";
   }
+  if (gaps_noted > kNotedGaps) {
+    err << cmd << ": note: " << gaps_noted - kNotedGaps << " more gaps\n";
+  }
+  err << cmd << ": summary: " << SummaryLine(summary) << "\n";
   if (bad > 0) {
     if (options.on_error == OnError::kFail) {
       err << cmd << ": stopped at the bad row on line " << first_bad_line << " after writing "

@@ -14,15 +14,20 @@
 // server rejects: NaN, a zero quaternion, a matrix that is not a rotation, …) are reported on
 // `err` as "NAME:LINE: what was wrong". With OnError::kFail every row before the first bad one
 // is written and the command stops; with OnError::kSkip every bad row is reported, every good
-// row is written in order, and the exit code is kExitBadRows at the end.
+// row is written in order, and the exit code is kExitBadRows at the end. Timestamps out of
+// order are bad rows too (the server's TIMESTAMP_OUT_OF_ORDER). At the end, the stream's
+// summary (samples in and out, errors by kind, gimbal-locked outputs, gaps) goes to `err`,
+// after a note for each of the first gaps.
 #ifndef ORIENT_CLIENT_CPP_CONVERT_COMMAND_H_
 #define ORIENT_CLIENT_CPP_CONVERT_COMMAND_H_
 
 #include <istream>
+#include <optional>
 #include <ostream>
 #include <string>
 
 #include "client/cpp/orient_client.h"
+#include "client/cpp/time_column.h"
 
 namespace orient::cli {
 
@@ -33,8 +38,19 @@ enum class Progress { kAuto, kAlways, kNever };
 struct ConvertOptions {
   std::string from;
   std::string to;
-  // The first field of every row is a time, copied through untouched.
+  // The first field of every row is a time. Copied through untouched, unless the time is
+  // needed as a stream timestamp (time_unit given, resample_hz or max_gap_s set): then it is
+  // parsed as an exact decimal in time_unit (default ns) and sent as the sample's timestamp;
+  // without resampling it is still written back as it came, with resampling each output row
+  // starts with its grid time in the same unit.
   bool time_column = false;
+  std::optional<TimeUnit> time_unit;
+  // Stream options (orient.v1 StreamOptions): continuity of the outputs; resampling at this
+  // rate in Hz onto the grid t_k = round(k·1e9/F) ns (the output rows are the grid rows);
+  // gaps longer than max_gap_s seconds reported and never resampled across (0: no limit).
+  bool continuous = false;
+  double resample_hz = 0;
+  double max_gap_s = 0;
   // kAuto: the first line is a header if it starts with '#' or holds no number; kYes: it is;
   // kNo: every line is data. A header in gives a header out: the time field's name (if any),
   // then the output value names from the server.
@@ -50,6 +66,12 @@ struct ConvertOptions {
   Progress progress = Progress::kAuto;
   bool err_is_terminal = false;
 };
+
+// True if rows carry timestamps under `options` (see time_column).
+inline bool SendsTimestamps(const ConvertOptions& options) {
+  return options.time_column &&
+         (options.time_unit.has_value() || options.resample_hz > 0 || options.max_gap_s > 0);
+}
 
 // Runs the command; returns its exit code (exit_codes.h).
 int RunConvert(const client::OrientClient& client, const ConvertOptions& options, std::istream& in,

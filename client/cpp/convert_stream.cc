@@ -38,8 +38,10 @@ absl::StatusOr<uint64_t> ConvertStream::Send(v1::ConvertStreamRequest request) {
     sequence = next_sequence_++;
     request.set_sequence(sequence);
     const bool sets_spec = request.has_from() || request.has_to();
+    // The first request's options decide for the whole stream (later ones are rejected).
+    if (sequence == 1) resampling_ = request.options().resample_hz() > 0;
     pending_.push_back(Pending{sequence, static_cast<uint64_t>(request.batch().values_size()),
-                               request.batch().timestamps_ns_size(), sets_spec});
+                               request.batch().timestamps_ns_size(), sets_spec, resampling_});
   }
   // Recorded before the write, so that the response can never arrive first.
   if (!call_->Write(request)) {
@@ -112,14 +114,21 @@ absl::Status ConvertStream::Check(const v1::ConvertStreamResponse& response) {
                                             want, " were expected"));
   };
   if (result.sample_count() != n) return lost("samples", n, result.sample_count());
-  if (static_cast<uint64_t>(result.values_size()) != n * output_width_) {
-    return lost("values", n * output_width_, result.values_size());
+  // Resampling: any number of grid outputs, each with its timestamp; otherwise one per sample.
+  const uint64_t outputs = expected.resampling ? result.output_count() : n;
+  if (!expected.resampling && result.output_count() != 0 && result.output_count() != n) {
+    return lost("outputs", n, result.output_count());
   }
-  if (result.gimbal_lock_size() != 0 && static_cast<uint64_t>(result.gimbal_lock_size()) != n) {
-    return lost("gimbal-lock flags", n, result.gimbal_lock_size());
+  if (static_cast<uint64_t>(result.values_size()) != outputs * output_width_) {
+    return lost("values", outputs * output_width_, result.values_size());
   }
-  if (result.timestamps_ns_size() != expected.timestamps) {
-    return lost("timestamps", expected.timestamps, result.timestamps_ns_size());
+  if (result.gimbal_lock_size() != 0 &&
+      static_cast<uint64_t>(result.gimbal_lock_size()) != outputs) {
+    return lost("gimbal-lock flags", outputs, result.gimbal_lock_size());
+  }
+  const uint64_t timestamps = expected.resampling ? outputs : expected.timestamps;
+  if (static_cast<uint64_t>(result.timestamps_ns_size()) != timestamps) {
+    return lost("timestamps", timestamps, result.timestamps_ns_size());
   }
   for (const v1::SampleError& e : result.errors()) {
     if (e.index() >= n) {

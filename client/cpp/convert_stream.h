@@ -16,7 +16,9 @@
 //
 // Sequence numbers: Send numbers the requests 1, 2, 3, … itself. Read checks that every
 // response answers the oldest unanswered request (same sequence, one result per sample, N·m
-// values, N or no gimbal flags, the timestamps it was sent), and that a stream which ends OK
+// values, N or no gimbal flags, the timestamps it was sent — or, when the first request's
+// options resample, output_count grid outputs with M·m values, M or no flags, M timestamps,
+// and errors indexing the N inputs), and that a stream which ends OK
 // has answered them all: gRPC can end a stream OK with fewer responses than requests when a
 // message is corrupted in transit, and this is where that is caught, as kDataLoss.
 //
@@ -86,6 +88,7 @@ class ConvertStream {
     uint64_t values;  // the values sent (N·k): N is checked once k is known
     int timestamps;   // the timestamps sent
     bool sets_spec;   // the request set or changed `from` or `to`
+    bool resampling;  // the stream resamples: outputs are grid points, not one per sample
   };
 
   ConvertStream(std::shared_ptr<v1::OrientService::Stub> stub,
@@ -106,6 +109,7 @@ class ConvertStream {
   uint64_t next_sequence_ ABSL_GUARDED_BY(mu_) = 1;
   uint64_t answered_ ABSL_GUARDED_BY(mu_) = 0;
   bool send_closed_ ABSL_GUARDED_BY(mu_) = false;
+  bool resampling_ ABSL_GUARDED_BY(mu_) = false;  // the first request's options.resample_hz > 0
 
   // Reader-side state (the Read thread only).
   uint32_t input_width_ = 0;   // k of the conversion in force; 0 before the first

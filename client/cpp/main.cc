@@ -29,6 +29,7 @@
 #include "client/cpp/info_commands.h"
 #include "client/cpp/orient_client.h"
 #include "client/cpp/status.h"
+#include "client/cpp/time_column.h"
 
 ABSL_FLAG(std::string, server, "127.0.0.1:50051", "orientd's address, HOST:PORT");
 ABSL_FLAG(absl::Duration, timeout, absl::Seconds(10),
@@ -38,7 +39,22 @@ ABSL_FLAG(std::string, to, "", "the output spec, e.g. rpy:deg@ros, matrix, rotve
 ABSL_FLAG(std::string, input, "-", "the input CSV file; - for stdin");
 ABSL_FLAG(std::string, output, "-", "the output CSV file; - for stdout");
 ABSL_FLAG(bool, time_column, false,
-          "every row starts with a time field, copied to the output untouched");
+          "every row starts with a time field: copied to the output untouched, or with "
+          "--time_unit/--resample_hz/--max_gap sent as the timestamp (integer ns unless "
+          "--time_unit says otherwise) and written back in the same unit");
+ABSL_FLAG(std::string, time_unit, "",
+          "with --time_column: the time's unit, s, ms, us or ns (exact decimals, e.g. "
+          "1520530308.19 s); the time is then sent as the sample's timestamp (also with "
+          "--resample_hz or --max_gap, in ns by default)");
+ABSL_FLAG(bool, continuous, false,
+          "continuity: quaternions keep the previous output's sign, Euler angles are unwrapped "
+          "(no jumps of 360 at +-180) and held through gimbal lock");
+ABSL_FLAG(double, resample_hz, 0,
+          "resample at exactly F Hz onto the grid t_k = round(k*1e9/F) ns by slerp (needs "
+          "--time_column); the output rows are the grid rows, each led by its time");
+ABSL_FLAG(double, max_gap, 0,
+          "a step between rows longer than SECONDS is reported as a gap and never resampled "
+          "across (needs --time_column; 0: no limit)");
 ABSL_FLAG(std::string, header, "auto",
           "auto: the first line is a header if it starts with '#' or holds no number; "
           "yes: it is one; no: every line is data. A header in gives a header out");
@@ -77,14 +93,22 @@ const std::vector<Subcommand>& Subcommands() {
        "digits. A header row is recognised and a matching one written. A bad row is reported\n"
        "on stderr as FILE:LINE: what was wrong. Exit codes: 0 all rows converted; 1 some rows\n"
        "were bad; 2 a usage error or a bad spec; 3 the server or the connection failed (also\n"
-       "when a batch sent did not come back).",
-       {"server", "from", "to", "input", "output", "time_column", "header", "on_error",
-        "batch_size", "stream_timeout", "source_id", "progress"},
+       "when a batch sent did not come back).\n\n"
+       "Streams: --continuous removes sign flips and 360-degree wraps; --resample_hz=F writes\n"
+       "one row per grid time instead of one per input row; --max_gap=SECONDS reports gaps.\n"
+       "Times (--time_column) must then increase; a row whose time does not is a bad row. The\n"
+       "stream's summary (samples in/out, errors by kind, gimbal-locked, gaps) ends stderr.",
+       {"server", "from", "to", "input", "output", "time_column", "time_unit", "continuous",
+        "resample_hz", "max_gap", "header", "on_error", "batch_size", "stream_timeout",
+        "source_id", "progress"},
        "  # PX4 attitude (NED/FRD, w x y z) to ROS roll/pitch/yaw in degrees:\n"
        "  orient convert --from=quat@ned --to=rpy:deg@ros --time_column < attitude.csv\n"
        "  # Unity quaternions (x y z w) to ROS quaternions, skipping bad rows:\n"
        "  orient convert --from=quat:xyzw@unity --to=quat:xyzw@ros --on_error=skip \\\n"
        "      --input=unity.csv --output=ros.csv\n"
+       "  # PX4 attitude (microsecond times) at exactly 100 Hz, continuous yaw:\n"
+       "  orient convert --from=quat@ned --to=ypr:deg@ros --time_column --time_unit=us \\\n"
+       "      --resample_hz=100 --continuous --max_gap=0.5 < attitude.csv\n"
        "  # One sample from the shell:\n"
        "  echo 90,0,0 | orient convert --from=ypr:deg --to=quat"},
       {"describe",
@@ -191,6 +215,34 @@ int Convert() {
     return kExitUsage;
   }
   options.time_column = absl::GetFlag(FLAGS_time_column);
+  const std::string time_unit = absl::GetFlag(FLAGS_time_unit);
+  if (!time_unit.empty()) {
+    absl::StatusOr<TimeUnit> unit = ParseTimeUnit(time_unit);
+    if (!unit.ok()) {
+      std::cerr << "orient convert: --time_unit='" << time_unit << "' is not one of s, ms, us, ns\n";
+      return kExitUsage;
+    }
+    options.time_unit = *unit;
+  }
+  options.continuous = absl::GetFlag(FLAGS_continuous);
+  options.resample_hz = absl::GetFlag(FLAGS_resample_hz);
+  options.max_gap_s = absl::GetFlag(FLAGS_max_gap);
+  if (!(options.resample_hz >= 0) || options.resample_hz > 1e9) {
+    std::cerr << "orient convert: --resample_hz=" << options.resample_hz
+              << " must be 0 (off) or a rate in (0, 1e9] Hz\n";
+    return kExitUsage;
+  }
+  if (!(options.max_gap_s >= 0) || options.max_gap_s > 9e9) {
+    std::cerr << "orient convert: --max_gap=" << options.max_gap_s
+              << " must be 0 (no limit) or a positive number of seconds\n";
+    return kExitUsage;
+  }
+  if (!options.time_column &&
+      (options.resample_hz > 0 || options.max_gap_s > 0 || options.time_unit.has_value())) {
+    std::cerr << "orient convert: --resample_hz, --max_gap and --time_unit need "
+                 "--time_column (the first field of each row is its time)\n";
+    return kExitUsage;
+  }
   const std::string header = absl::GetFlag(FLAGS_header);
   if (header == "auto") {
     options.header = HeaderMode::kAuto;

@@ -628,5 +628,78 @@ TEST_F(CliTest, SensorLogThroughTheCliMatchesTheCore) {
   }
 }
 
+TEST_F(CliTest, TimeUnitRoundTripsTheTimeColumn) {
+  // Without resampling the time text comes back as it went; the timestamps sent are exact.
+  const std::string in = "t,q_w,q_x,q_y,q_z\n1520530308.19,1,0,0,0\n1520530308.190000001,1,0,0,0\n";
+  ProcessResult r = Convert("quat", "ypr", in, {"--time_column", "--time_unit=s"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "t,yaw,pitch,roll\n1520530308.19,0,0,0\n1520530308.190000001,0,0,0\n");
+  EXPECT_THAT(r.err, HasSubstr("summary: samples_in=2 samples_out=2 errors=0"));
+  // Resampled rows carry their grid times in the same unit: ms in, ms out.
+  r = Convert("quat", "ypr", "0.5,1,0,0,0\n31.25,1,0,0,0\n",
+              {"--time_column", "--time_unit=ms", "--resample_hz=100"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "10,0,0,0\n20,0,0,0\n30,0,0,0\n");
+  // A time finer than 1 ns, or not a number, is a bad row naming the unit.
+  r = Convert("quat", "ypr", "1.0000000001,1,0,0,0\n", {"--time_column", "--time_unit=s"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("<stdin>:1: field 1 (time): time '1.0000000001' is finer than "
+                               "1 ns (--time_unit=s)"));
+  r = Convert("quat", "ypr", "1.5,1,0,0,0\n", {"--time_column", "--max_gap=1"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("is not an integer number of nanoseconds"));
+}
+
+TEST_F(CliTest, ResamplesOntoTheGridWithContinuousYaw) {
+  // Yaw turning at 100°/s from 170°, rows at irregular times (ns), out at 20 Hz: every grid row
+  // is the analytic yaw, unwrapped through ±180°.
+  std::string in = "time,yaw,pitch,roll\n";
+  std::vector<int64_t> times;
+  for (int64_t t = 3'000'000; t < 1'000'000'000; t += 7'000'000 + (t % 3) * 1'000'000) {
+    times.push_back(t);
+    absl::StrAppend(&in, t, ",", 170 + 100 * static_cast<double>(t) * 1e-9, ",0,0\n");
+  }
+  ProcessResult r = Convert("ypr:deg", "ypr:deg", in,
+                            {"--time_column", "--resample_hz=20", "--continuous"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::vector<std::string> lines = absl::StrSplit(r.out, '\n', absl::SkipEmpty());
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines[0], "time,yaw,pitch,roll");
+  ASSERT_EQ(lines.size(), 1u + (times.back() / 50'000'000));  // 50, 100, … ms
+  for (size_t i = 1; i < lines.size(); ++i) {
+    std::vector<std::string> f = absl::StrSplit(lines[i], ',');
+    ASSERT_EQ(f.size(), 4u);
+    EXPECT_EQ(f[0], absl::StrCat(static_cast<int64_t>(i) * 50'000'000));
+    double yaw;
+    ASSERT_TRUE(absl::SimpleAtod(f[1], &yaw));
+    EXPECT_NEAR(yaw, 170 + 100 * 0.05 * static_cast<double>(i), 1e-9) << lines[i];
+  }
+  EXPECT_THAT(r.err, HasSubstr(absl::StrCat("summary: samples_in=", times.size(),
+                                            " samples_out=", lines.size() - 1, " errors=0")));
+}
+
+TEST_F(CliTest, GapsAndOutOfOrderTimesAreReported) {
+  const std::string in = "0,1,0,0,0\n10,1,0,0,0\n5,1,0,0,0\n500,1,0,0,0\n";
+  ProcessResult r = Convert("quat", "quat", in,
+                            {"--time_column", "--time_unit=ms", "--max_gap=0.1", "--on_error=skip"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.out, "0,1,0,0,0\n10,1,0,0,0\n500,1,0,0,0\n");
+  EXPECT_THAT(r.err, HasSubstr("<stdin>:3: timestamp is 5000000 ns before the previous"));
+  EXPECT_THAT(r.err, HasSubstr("note: gap of 0.49 s from time 10 to 500"));
+  EXPECT_THAT(r.err, HasSubstr("summary: samples_in=4 samples_out=4 errors=1 "
+                               "(timestamp_out_of_order=1) gimbal_locked=0 gaps=1"));
+}
+
+TEST_F(CliTest, StreamFlagsNeedATimeColumn) {
+  ProcessResult r = Convert("quat", "quat", "1,0,0,0\n", {"--resample_hz=10"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("need --time_column"));
+  r = Convert("quat", "quat", "1,0,0,0\n", {"--time_column", "--time_unit=min"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--time_unit='min' is not one of s, ms, us, ns"));
+  r = Convert("quat", "quat", "1,0,0,0\n", {"--time_column", "--resample_hz=-1"});
+  EXPECT_EQ(r.exit_code, 2);
+}
+
 }  // namespace
 }  // namespace orient::client_testing
