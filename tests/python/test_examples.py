@@ -60,3 +60,17 @@ def test_game_stream_reports_an_unreachable_server(tmp_path) -> None:
     )
     assert r.returncode == 3
     assert "UNAVAILABLE" in r.stderr
+
+
+def test_plot_continuity_unwraps_a_real_log(orientd: str, tmp_path) -> None:
+    spec = importlib.util.spec_from_file_location("plot_continuity",
+                                                  EXAMPLES / "plot_continuity.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    png = tmp_path / "continuity.png"
+    s = module.run(orientd, output=str(png))
+    assert png.stat().st_size > 10_000
+    assert s["canonical_max_step_deg"] > 300  # the log's yaw wraps at ±180°
+    assert s["continuous_max_step_deg"] < 30  # unwrapped
+    assert s["continuous_yaw_range_deg"] > 360
