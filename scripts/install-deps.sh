@@ -1,24 +1,73 @@
 #!/usr/bin/env bash
 # Installs the Debian (bookworm) packages Orient needs to build, test and run.
-# This file is the single home of the package list: the Makefile and docker/ call it.
+# This file is the single home of the package lists: the Makefile and docker/Dockerfile call it.
 # Idempotent: when everything is installed it only checks and exits 0.
 # As root it uses apt-get; otherwise it prints the exact command to run and exits 1.
+#
+#   scripts/install-deps.sh                   build, test and samples (what `make deps` installs)
+#   scripts/install-deps.sh --build           only what the CMake build needs (docker build stage)
+#   scripts/install-deps.sh --runtime         only the shared libraries orientd and orient load
+#                                             (docker runtime stage)
+#   scripts/install-deps.sh --python-runtime  only what the Python client package needs to run
+#                                             (docker game-stream stage)
+#   scripts/install-deps.sh [MODE] --list     print that list, one package a line
 set -euo pipefail
 
-PACKAGES=(
+# Compiles orientd, orient and the Python stubs (grpc_python_plugin is in protobuf-compiler-grpc).
+BUILD_PACKAGES=(
   # toolchain
   build-essential cmake pkg-config
   # libraries
   libabsl-dev libprotobuf-dev protobuf-compiler libgrpc++-dev protobuf-compiler-grpc
+)
+
+# Everything `make test`, `make bench` and `make demo` need beyond the build.
+TEST_PACKAGES=(
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev libeigen3-dev
   # the Python client and its tests (run with /usr/bin/python3)
   python3 python3-grpcio python3-protobuf python3-numpy python3-pytest
   # the Python game-stream sample's plot
   python3-matplotlib
+  # tests/deploy reads the compose and Kubernetes YAML
+  python3-yaml
 )
 
-if [[ "${1:-}" == "--list" ]]; then
+# The packages owning every shared library build/bin/orientd and build/bin/orient link
+# directly (readelf -d ... NEEDED, then dpkg -S); apt pulls in what those load in turn
+# (libssl3, libre2-9, libc-ares2, zlib1g). tests/deploy checks this list against the binaries.
+RUNTIME_PACKAGES=(
+  libgrpc++1.51 libgrpc29 libprotobuf32 libabsl20220623 libstdc++6 libgcc-s1 libc6
+)
+
+# The orient Python package (assembled by the build in build/python) and its samples, without
+# the plot (python3-matplotlib) or the tests.
+PYTHON_RUNTIME_PACKAGES=(
+  python3 python3-grpcio python3-protobuf python3-numpy
+)
+
+mode=all
+list=0
+for arg in "$@"; do
+  case "$arg" in
+    --list) list=1 ;;
+    --build) mode=build ;;
+    --runtime) mode=runtime ;;
+    --python-runtime) mode=python-runtime ;;
+    *) echo "install-deps: unknown argument '$arg'" \
+            "(use --build, --runtime, --python-runtime and/or --list)" >&2
+       exit 2 ;;
+  esac
+done
+
+case "$mode" in
+  all) PACKAGES=("${BUILD_PACKAGES[@]}" "${TEST_PACKAGES[@]}") ;;
+  build) PACKAGES=("${BUILD_PACKAGES[@]}") ;;
+  runtime) PACKAGES=("${RUNTIME_PACKAGES[@]}") ;;
+  python-runtime) PACKAGES=("${PYTHON_RUNTIME_PACKAGES[@]}") ;;
+esac
+
+if [[ $list -eq 1 ]]; then
   printf '%s\n' "${PACKAGES[@]}"
   exit 0
 fi
