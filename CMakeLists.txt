@@ -16,6 +16,29 @@ add_library(orient_warnings INTERFACE)
 target_compile_options(orient_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
 add_library(orient::warnings ALIAS orient_warnings)
 
+# Sanitizer build (`make test-sanitize`, build dir build-sanitize): ASan + UBSan, with
+# float-divide-by-zero and float-cast-overflow, every report fatal. It instruments everything
+# this project compiles (core, generated protobuf code, server, clients, tests); Debian's
+# gRPC, protobuf and Abseil stay uninstrumented, which ASan and UBSan tolerate.
+# See docs/reliability.md.
+# Fuzzing (`make fuzz`, build dir build-fuzz, clang only): the same sanitizers plus
+# libFuzzer's coverage instrumentation; tests/fuzz links the fuzz targets with libFuzzer.
+option(ORIENT_SANITIZE "Build with -fsanitize=address,undefined (docs/reliability.md)" OFF)
+option(ORIENT_FUZZ "Build the fuzz targets with libFuzzer (clang; docs/reliability.md)" OFF)
+if(ORIENT_SANITIZE OR ORIENT_FUZZ)
+  set(_orient_sanitize_flags
+    -fsanitize=address,undefined,float-divide-by-zero,float-cast-overflow
+    -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_compile_options(${_orient_sanitize_flags})
+  add_link_options(${_orient_sanitize_flags})
+endif()
+if(ORIENT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ORIENT_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(absl CONFIG REQUIRED)
 
 include(CTest)
