@@ -86,20 +86,30 @@ inline bool DecodeMatrix(const double* v, bool colmajor, bool orthonormalize, Qu
 
 // v = (ax, ay, az, angle), angle in radians.
 inline bool DecodeAxisAngle(const double* v, double angle, Quat* q, SampleStatus* st) {
-  const double n = Norm3(v[0], v[1], v[2]);
+  double a[3] = {v[0], v[1], v[2]};
+  double n = Norm3(a[0], a[1], a[2]);
   if (n == 0) {
     if (angle != 0) return Reject(st, SampleError::kZeroAxis, angle);
     *q = {1, 0, 0, 0};
     return true;
   }
+  if (!(n > 1e-290 && n < 1e290)) {  // a tiny or huge axis: scale it to its largest value
+    const double m = std::fmax(std::fmax(std::fabs(a[0]), std::fabs(a[1])), std::fabs(a[2]));
+    for (double& c : a) c /= m;  // so that neither n (huge) nor 1/n (subnormal) overflows
+    n = Norm3(a[0], a[1], a[2]);
+  }
   const double s = std::sin(angle / 2) / n;
-  *q = {std::cos(angle / 2), v[0] * s, v[1] * s, v[2] * s};
+  *q = {std::cos(angle / 2), a[0] * s, a[1] * s, a[2] * s};
   return true;
 }
 
 // v = axis · angle in radians.
 inline Quat RotationVectorToQuat(double x, double y, double z) {
   const double theta = Norm3(x, y, z);
+  if (std::isinf(theta)) {  // finite values whose norm overflows: work with θ/2 (exact halves)
+    const double h = Norm3(x / 2, y / 2, z / 2), sh = std::sin(h);
+    return {std::cos(h), x / 2 / h * sh, y / 2 / h * sh, z / 2 / h * sh};
+  }
   const double s = HalfSinc(theta);
   return {std::cos(theta / 2), x * s, y * s, z * s};
 }
@@ -199,7 +209,13 @@ inline void Encode(const Layout& L, Quat q, double* out, SampleStatus* st) {
         out[0] = 1, out[1] = 0, out[2] = 0, out[3] = 0;
         return;
       }
-      out[0] = q.x / s, out[1] = q.y / s, out[2] = q.z / s;
+      if (s < 1e-290) {  // the norm of subnormal values keeps few bits: scale them up first
+        const double m = std::fmax(std::fmax(std::fabs(q.x), std::fabs(q.y)), std::fabs(q.z));
+        const double n = Norm3(q.x / m, q.y / m, q.z / m);
+        out[0] = q.x / m / n, out[1] = q.y / m / n, out[2] = q.z / m / n;
+      } else {
+        out[0] = q.x / s, out[1] = q.y / s, out[2] = q.z / s;
+      }
       const double angle = 2 * std::atan2(s, q.w);
       out[3] = L.degrees ? Degrees(angle, 0, 180) : angle;
       return;

@@ -55,7 +55,13 @@ inline double Norm4(double a, double b, double c, double d) {
   return m * std::sqrt(a * a + b * b + c * c + d * d);
 }
 
+// Returns q / norm for norm = Norm4(q) > 0: a unit quaternion for any finite q.
 inline Quat Normalized(const Quat& q, double norm) {
+  if (std::isinf(norm)) {  // finite values whose norm overflows (≈ DBL_MAX): halve exactly first
+    const Quat h{q.w / 2, q.x / 2, q.y / 2, q.z / 2};
+    const double n = Norm4(h.w, h.x, h.y, h.z);
+    return {h.w / n, h.x / n, h.y / n, h.z / n};
+  }
   double s = 1.0 / norm;
   if (!std::isfinite(s)) {  // norm subnormal: divide instead of scaling
     return {q.w / norm, q.x / norm, q.y / norm, q.z / norm};
@@ -187,7 +193,9 @@ inline Quat EulerToQuat(int s1, int s2, int s3, bool intrinsic, double a1, doubl
   if (i == k) {
     const int third = 3 - i - j;
     const int eps = LeviCivita(i, j);
-    const double s = (alpha + gamma) / 2, d = (alpha - gamma) / 2;
+    // Halves first (exact for normal numbers, so the same bits): the sum of two angles near
+    // DBL_MAX would overflow to ±inf.
+    const double s = alpha / 2 + gamma / 2, d = alpha / 2 - gamma / 2;
     q.w = cb * std::cos(s);
     SetComponent(q, i, cb * std::sin(s));
     SetComponent(q, j, sb * std::cos(d));
