@@ -20,18 +20,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-class ConvertStreamTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    absl::StatusOr<std::unique_ptr<OrientdProcess>> server = OrientdProcess::Start();
-    ASSERT_TRUE(server.ok()) << server.status();
-    server_ = *std::move(server);
-    stub_ = v1::OrientService::NewStub(server_->NewChannel());
-  }
-
-  std::unique_ptr<OrientdProcess> server_;
-  std::unique_ptr<v1::OrientService::Stub> stub_;
-};
+class ConvertStreamTest : public OrientdTest {};
 
 // A request of `in` (packed values), numbered `sequence`; specs only if given.
 v1::ConvertStreamRequest Request(uint64_t sequence, const std::vector<double>& in,

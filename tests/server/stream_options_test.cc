@@ -29,24 +29,22 @@ using ::testing::HasSubstr;
 constexpr double kExactTolerance = 1e-12;
 constexpr double kPi = 3.14159265358979323846;
 
-class StreamOptionsTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    absl::StatusOr<std::unique_ptr<OrientdProcess>> server = OrientdProcess::Start();
-    ASSERT_TRUE(server.ok()) << server.status();
-    server_ = *std::move(server);
-    stub_ = v1::OrientService::NewStub(server_->NewChannel());
-  }
-
-  std::unique_ptr<OrientdProcess> server_;
-  std::unique_ptr<v1::OrientService::Stub> stub_;
-};
+class StreamOptionsTest : public OrientdTest {};
 
 struct Options {
   bool continuous = false;
   double resample_hz = 0;
   int64_t max_gap_ns = 0;
 };
+
+// Options{continuous, resample_hz, max_gap_ns} without C++20's designated initializers.
+Options Make(bool continuous, double resample_hz = 0, int64_t max_gap_ns = 0) {
+  Options o;
+  o.continuous = continuous;
+  o.resample_hz = resample_hz;
+  o.max_gap_ns = max_gap_ns;
+  return o;
+}
 
 // A request numbered `sequence` with packed values and timestamps; specs and options only on
 // the first.
@@ -136,7 +134,7 @@ TEST_F(StreamOptionsTest, SignFlippingInputStaysContinuous) {
   }
   for (bool continuous : {false, true}) {
     SCOPED_TRACE(continuous ? "continuous" : "canonical");
-    Options o{.continuous = continuous};
+    Options o = Make(continuous, 0, 0);
     StreamRun run = RunStream(stub_.get(), Requests(in, {}, 4, 37, "quat", "quat", o));
     ASSERT_TRUE(run.status.ok()) << run.status.error_message();
     const Joined j = Join(run);
@@ -146,7 +144,9 @@ TEST_F(StreamOptionsTest, SignFlippingInputStaysContinuous) {
       const Quat a = At(j.values, i - 1), b = At(j.values, i);
       const double dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
       flips += dot < 0;
-      if (!continuous) EXPECT_GE(b[0], 0) << "sample " << i;  // canonical: w ≥ 0
+      if (!continuous) {
+        EXPECT_GE(b[0], 0) << "sample " << i;  // canonical: w ≥ 0
+      }
     }
     if (continuous) {
       EXPECT_EQ(flips, 0);
@@ -161,7 +161,7 @@ TEST_F(StreamOptionsTest, YawSweepingThroughPlusMinus180Unwraps) {
   std::vector<double> in;
   for (double yaw = 150; yaw <= 570; yaw += 0.5) in.insert(in.end(), {yaw, 10, -20});
   const int n = static_cast<int>(in.size() / 3);
-  Options o{.continuous = true};
+  Options o = Make(true, 0, 0);
   StreamRun run = RunStream(stub_.get(), Requests(in, {}, 3, 100, "ypr:deg", "ypr:deg", o));
   ASSERT_TRUE(run.status.ok()) << run.status.error_message();
   const Joined j = Join(run);
@@ -188,7 +188,7 @@ TEST_F(StreamOptionsTest, StreamThroughGimbalLockHasNoJumps) {
   std::vector<double> in;
   for (int pitch = 80; pitch <= 100; ++pitch) in.insert(in.end(), {30.0, double(pitch), 10.0});
   const int n = static_cast<int>(in.size() / 3);
-  Options o{.continuous = true};
+  Options o = Make(true, 0, 0);
   StreamRun run = RunStream(stub_.get(), Requests(in, {}, 3, 4, "ypr:deg", "ypr:deg", o));
   ASSERT_TRUE(run.status.ok()) << run.status.error_message();
   const Joined j = Join(run);
@@ -232,7 +232,7 @@ TEST_F(StreamOptionsTest, ResamplingAConstantRateRotationIsExactOnTheGrid) {
     lcg = lcg * 6364136223846793005ULL + 1442695040888963407ULL;
     t += 3'000'000 + static_cast<int64_t>((lcg >> 33) % 20'000'000);  // 3–23 ms
   }
-  Options o{.resample_hz = 100};
+  Options o = Make(false, 100, 0);
   StreamRun run = RunStream(stub_.get(), Requests(in, times, 4, 16, "quat", "quat", o));
   ASSERT_TRUE(run.status.ok()) << run.status.error_message();
   const Joined j = Join(run);
@@ -271,7 +271,7 @@ TEST_F(StreamOptionsTest, GapsAndOutOfOrderSamplesAreReportedAndTheStreamGoesOn)
   // Times (ms): 0 10 20 | 15 (before 20) 20 (equal) 30 | 500 (a gap over 100 ms) 510.
   auto ms = [](int64_t v) { return v * 1'000'000; };
   std::vector<double> id = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
-  Options o{.max_gap_ns = ms(100)};
+  Options o = Make(false, 0, ms(100));
   std::vector<v1::ConvertStreamRequest> requests = {
       Request(1, id, {ms(0), ms(10), ms(20)}, "quat", "ypr", &o),
       Request(2, id, {ms(15), ms(20), ms(30)}),
@@ -319,7 +319,7 @@ TEST_F(StreamOptionsTest, ResamplingNeverCrossesAGap) {
     times.push_back(ms(t));
     in.insert(in.end(), {1, 0, 0, 0});
   }
-  Options o{.resample_hz = 100, .max_gap_ns = ms(100)};
+  Options o = Make(false, 100, ms(100));
   StreamRun run = RunStream(stub_.get(), Requests(in, times, 4, 3, "quat", "quat", o));
   ASSERT_TRUE(run.status.ok()) << run.status.error_message();
   const Joined j = Join(run);
@@ -363,7 +363,7 @@ TEST_F(StreamOptionsTest, ResamplingARealLogStaysBetweenTheBracketingSamples) {
     }
   }
   ASSERT_GT(times.size(), 1000u);
-  Options o{.resample_hz = 100};
+  Options o = Make(false, 100, 0);
   StreamRun run = RunStream(stub_.get(), Requests(in, times, 4, 500, "quat@ned", "quat@ned", o));
   ASSERT_TRUE(run.status.ok()) << run.status.error_message();
   const Joined j = Join(run);
@@ -390,7 +390,7 @@ TEST_F(StreamOptionsTest, TwoConcurrentStreamsWithDifferentOptionsDoNotMix) {
     in.insert(in.end(), {150.0 + 0.2 * i, 5, -3});
     times.push_back(1'000'000'000 + int64_t{i} * 7'000'000 + (i % 3) * 1'000'000);
   }
-  Options a_opt{.continuous = true, .resample_hz = 50};
+  Options a_opt = Make(true, 50);
   Options b_opt{};
   const auto a_req = Requests(in, times, 3, 20, "ypr:deg", "ypr:deg", a_opt);
   const auto b_req = Requests(in, times, 3, 20, "ypr:deg", "ypr:deg", b_opt);
@@ -417,7 +417,7 @@ TEST_F(StreamOptionsTest, TwoConcurrentStreamsWithDifferentOptionsDoNotMix) {
 
 TEST_F(StreamOptionsTest, SpecChangeKeepsTheGridAndRestartsContinuity) {
   auto ms = [](int64_t v) { return v * 1'000'000; };
-  Options o{.continuous = true, .resample_hz = 100};
+  Options o = Make(true, 100, 0);
   std::vector<v1::ConvertStreamRequest> requests = {
       Request(1, {1, 0, 0, 0, 1, 0, 0, 0}, {ms(0), ms(25)}, "quat", "ypr:deg", &o),
       Request(2, {1, 0, 0, 0, 1, 0, 0, 0}, {ms(31), ms(52)}, "", "rpy:deg"),
@@ -434,21 +434,21 @@ TEST_F(StreamOptionsTest, SpecChangeKeepsTheGridAndRestartsContinuity) {
 
 TEST_F(StreamOptionsTest, BadOptionsEndTheStreamWithInvalidArgument) {
   {
-    Options o{.resample_hz = -5};
+    Options o = Make(false, -5, 0);
     StreamRun run = RunStream(stub_.get(), {Request(1, {1, 0, 0, 0}, {1}, "quat", "quat", &o)});
     EXPECT_EQ(run.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
     EXPECT_THAT(run.status.error_message(), HasSubstr("options"));
     EXPECT_THAT(run.status.error_message(), HasSubstr("resample_hz -5"));
   }
   {
-    Options o{.max_gap_ns = -1};
+    Options o = Make(false, 0, -1);
     StreamRun run = RunStream(stub_.get(), {Request(1, {}, {}, "quat", "quat", &o)});
     EXPECT_EQ(run.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
     EXPECT_THAT(run.status.error_message(), HasSubstr("max_gap_ns -1"));
   }
   {
     // Resampling without timestamps names what is missing.
-    Options o{.resample_hz = 10};
+    Options o = Make(false, 10, 0);
     StreamRun run = RunStream(stub_.get(), {Request(1, {}, {}, "quat", "quat", &o),
                                             Request(2, {1, 0, 0, 0})});
     EXPECT_EQ(run.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
@@ -459,7 +459,7 @@ TEST_F(StreamOptionsTest, BadOptionsEndTheStreamWithInvalidArgument) {
   }
   {
     // Options on a later request.
-    Options o{.continuous = true};
+    Options o = Make(true, 0, 0);
     StreamRun run = RunStream(stub_.get(), {Request(1, {1, 0, 0, 0}, {}, "quat", "quat"),
                                             Request(2, {1, 0, 0, 0}, {}, "", "", &o)});
     EXPECT_EQ(run.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);

@@ -18,6 +18,7 @@
 #include "core/convert.h"
 #include "gtest/gtest.h"
 #include "orient/v1/orient_service.grpc.pb.h"
+#include "tests/server/orientd_process.h"
 
 namespace orient::server_testing {
 
@@ -33,6 +34,20 @@ inline constexpr double kValueTolerance = 1e-9;
 inline void SetDeadline(grpc::ClientContext* context, absl::Duration timeout = kRpcTimeout) {
   context->set_deadline(absl::ToChronoTime(absl::Now() + timeout));
 }
+
+// A test with its own orientd on a free loopback port, and a stub on it.
+class OrientdTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    absl::StatusOr<std::unique_ptr<OrientdProcess>> server = OrientdProcess::Start();
+    ASSERT_TRUE(server.ok()) << server.status();
+    server_ = *std::move(server);
+    stub_ = v1::OrientService::NewStub(server_->NewChannel());
+  }
+
+  std::unique_ptr<OrientdProcess> server_;
+  std::unique_ptr<v1::OrientService::Stub> stub_;
+};
 
 // n random unit quaternions (w x y z), seeded.
 std::vector<double> RandomQuaternions(int n, uint64_t seed);
