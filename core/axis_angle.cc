@@ -29,7 +29,14 @@ Quaternion Wrap(const Quat& q) {
   return Quaternion::FromUnitWxyzUnchecked(c.w, c.x, c.y, c.z);
 }
 
-Quat Raw(const Quaternion& q) { return internal::Canonical({q.w(), q.x(), q.y(), q.z()}); }
+// Writes q in representation r (radians, active) through the codec's encoder, so the types
+// and the batch path share one definition of each output rule.
+void EncodeAs(Representation r, const Quaternion& q, double* out) {
+  internal::Layout L;
+  L.repr = r;
+  SampleStatus st;
+  internal::Encode(L, internal::Canonical({q.w(), q.x(), q.y(), q.z()}), out, &st);
+}
 
 }  // namespace
 
@@ -48,10 +55,7 @@ absl::StatusOr<Quaternion> AxisAngle::ToQuaternion() const {
 
 AxisAngle AxisAngle::FromQuaternion(const Quaternion& q) {
   double out[4];
-  SampleStatus st;
-  internal::Layout L;
-  L.repr = Representation::kAxisAngle;
-  internal::Encode(L, Raw(q), out, &st);
+  EncodeAs(Representation::kAxisAngle, q, out);
   return AxisAngle{{out[0], out[1], out[2]}, out[3]};
 }
 
@@ -62,10 +66,7 @@ absl::StatusOr<Quaternion> RotationVector::ToQuaternion() const {
 
 RotationVector RotationVector::FromQuaternion(const Quaternion& q) {
   RotationVector r;
-  SampleStatus st;
-  internal::Layout L;
-  L.repr = Representation::kRotationVector;
-  internal::Encode(L, Raw(q), r.v.data(), &st);
+  EncodeAs(Representation::kRotationVector, q, r.v.data());
   return r;
 }
 
@@ -76,10 +77,7 @@ absl::StatusOr<Quaternion> Mrp::ToQuaternion() const {
 
 Mrp Mrp::FromQuaternion(const Quaternion& q) {
   Mrp r;
-  SampleStatus st;
-  internal::Layout L;
-  L.repr = Representation::kMrp;
-  internal::Encode(L, Raw(q), r.p.data(), &st);
+  EncodeAs(Representation::kMrp, q, r.p.data());
   return r;
 }
 
