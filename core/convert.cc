@@ -87,15 +87,16 @@ absl::StatusOr<size_t> Converter::CheckSizes(absl::Span<const double> in, size_t
 }
 
 // Decodes `in` tile by tile into quaternions in `to`'s frame and hands each tile to `sink`
-// with its first sample's index and its size.
+// with its first sample's index and its size. unit = false lets quaternion inputs keep their
+// scale, for a scale-free encoder (codec.h EncodeIsScaleFree).
 template <typename Sink>
 void Converter::DecodeTiles(absl::Span<const double> in, size_t n,
-                            absl::Span<SampleStatus> status, Sink sink) const {
+                            absl::Span<SampleStatus> status, bool unit, Sink sink) const {
   const internal::Layout from = internal::MakeLayout(from_);
   internal::QuatTile tile;
   for (size_t start = 0; start < n; start += internal::kTile) {
     const int m = static_cast<int>(std::min<size_t>(internal::kTile, n - start));
-    internal::DecodeTile(from, in.data() + start * in_width_, m, &tile, &status[start]);
+    internal::DecodeTile(from, in.data() + start * in_width_, m, unit, &tile, &status[start]);
     if (change_) internal::ChangeFrameTile(change_->exact(), m, &tile);
     sink(tile, start, m);
   }
@@ -106,7 +107,8 @@ absl::Status Converter::ConvertBatch(absl::Span<const double> in, absl::Span<dou
   ORIENT_ASSIGN_OR_RETURN(const size_t n,
                           CheckSizes(in, out.size(), out_width_, status.size()));
   const internal::Layout to = internal::MakeLayout(to_);
-  DecodeTiles(in, n, status, [&](const internal::QuatTile& tile, size_t start, int m) {
+  DecodeTiles(in, n, status, !internal::EncodeIsScaleFree(to),
+              [&](const internal::QuatTile& tile, size_t start, int m) {
     internal::EncodeTile(to, tile, m, out.data() + start * out_width_, &status[start]);
   });
   return absl::OkStatus();
@@ -116,7 +118,8 @@ absl::Status Converter::ToQuaternions(absl::Span<const double> in, absl::Span<do
                                       absl::Span<SampleStatus> status) const {
   ORIENT_ASSIGN_OR_RETURN(const size_t n, CheckSizes(in, q.size(), 4, status.size()));
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  DecodeTiles(in, n, status, [&](const internal::QuatTile& tile, size_t start, int m) {
+  DecodeTiles(in, n, status, /*unit=*/true,
+              [&](const internal::QuatTile& tile, size_t start, int m) {
     double* o = q.data() + 4 * start;
     for (int l = 0; l < m; ++l) {
       const bool ok = status[start + l].ok();

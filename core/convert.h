@@ -104,7 +104,7 @@ class Converter {
                                     size_t out_per_sample, size_t status_size) const;
   template <typename Sink>
   void DecodeTiles(absl::Span<const double> in, size_t n, absl::Span<SampleStatus> status,
-                   Sink sink) const;
+                   bool unit, Sink sink) const;
 
   Spec from_;
   Spec to_;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 
 #include "core/internal/simd_math.h"
@@ -22,10 +23,10 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Fast-path range of a quaternion's squared norm: outside it the scalar path decides
-// (rejection near kMinQuaternionNorm², rescaling near overflow).
-constexpr double kMinFastNorm2 = 1e-17;
-constexpr double kMaxFastNorm2 = 1e290;
+// Fast-path range of a quaternion's squared norm, where it may also keep its scale: outside
+// it the scalar path decides (rejection near kMinQuaternionNorm², rescaling near overflow).
+constexpr double kMinFastNorm2 = kMinRawNorm2;
+constexpr double kMaxFastNorm2 = kMaxRawNorm2;
 
 inline bool Finite(double v) { return v - v == 0; }  // false for NaN and ±inf
 
@@ -41,7 +42,7 @@ const double* Component(const QuatTile& t, int axis) {
 // the instantiation and is what gets built per instruction set.
 #define ORIENT_INLINE inline __attribute__((always_inline))
 
-template <bool kXyzw>
+template <bool kXyzw, bool kUnit>
 ORIENT_INLINE void DecodeQuat(const double* __restrict in, int n, QuatTile* __restrict t,
                               double* __restrict slow) {
   constexpr int ow = kXyzw ? 3 : 0, ox = kXyzw ? 0 : 1, oy = kXyzw ? 1 : 2, oz = kXyzw ? 2 : 3;
@@ -51,22 +52,38 @@ ORIENT_INLINE void DecodeQuat(const double* __restrict in, int n, QuatTile* __re
     const double n2 = w * w + x * x + y * y + z * z;
     // n2 is NaN or inf if any value is, and the comparisons are then false.
     const bool ok = (n2 >= kMinFastNorm2) & (n2 <= kMaxFastNorm2);
-    const double s = 1.0 / std::sqrt(ok ? n2 : 1.0);
-    t->w[l] = w * s;
-    t->x[l] = x * s;
-    t->y[l] = y * s;
-    t->z[l] = z * s;
+    if (kUnit) {
+      const double s = 1.0 / std::sqrt(ok ? n2 : 1.0);
+      t->w[l] = w * s;
+      t->x[l] = x * s;
+      t->y[l] = y * s;
+      t->z[l] = z * s;
+    } else {
+      t->w[l] = w;
+      t->x[l] = x;
+      t->y[l] = y;
+      t->z[l] = z;
+    }
     slow[l] = ok ? 0.0 : 1.0;
   }
 }
 
-ORIENT_KERNEL void DecodeQuatLoop(const double* in, int n, bool xyzw, QuatTile* t,
+ORIENT_KERNEL void DecodeQuatLoop(const double* in, int n, bool xyzw, bool unit, QuatTile* t,
                                   double* slow) {
   if (xyzw) {
-    DecodeQuat<true>(in, n, t, slow);
+    unit ? DecodeQuat<true, true>(in, n, t, slow) : DecodeQuat<true, false>(in, n, t, slow);
   } else {
-    DecodeQuat<false>(in, n, t, slow);
+    unit ? DecodeQuat<false, true>(in, n, t, slow) : DecodeQuat<false, false>(in, n, t, slow);
   }
+}
+
+// Whether any of n flags (0.0 or 1.0) is set: an integer OR, which vectorises.
+typedef uint64_t __attribute__((may_alias)) FlagBits;
+ORIENT_KERNEL bool AnySet(const double* flags, int n) {
+  const FlagBits* b = reinterpret_cast<const FlagBits*>(flags);
+  uint64_t any = 0;
+  for (int l = 0; l < n; ++l) any |= b[l];
+  return any != 0;
 }
 
 // Tait–Bryan (i, j, k) in the intrinsic form; alpha, gamma are the values at offsets oa, og.
@@ -137,28 +154,25 @@ ORIENT_KERNEL void DecodeEulerProperLoop(const double* in, int n, bool alpha_fir
   }
 }
 
-// Nine SoA columns of a tile of matrices, row-major m0 … m8. Copying in and out of the
-// sample-major (stride 9) layout is a plain scalar loop: GCC 12 cannot vectorise groups of 9.
+// Nine SoA columns of a tile of input matrices, row-major m0 … m8. Reading the sample-major
+// (stride 9) layout into them is a scalar loop: GCC 12 cannot vectorise groups of 9 (the
+// output side goes through TripleTile instead).
 struct MatrixTile {
   alignas(64) double m[9][kTile];
 };
 
-void LoadMatrices(const double* in, int n, bool colmajor, MatrixTile* mt) {
+template <bool kColMajor>
+ORIENT_INLINE void LoadMatrices(const double* __restrict in, int n, MatrixTile* __restrict mt) {
   for (int l = 0; l < n; ++l) {
     const double* v = in + 9 * l;
     for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) mt->m[3 * r + c][l] = colmajor ? v[3 * c + r] : v[3 * r + c];
+      for (int c = 0; c < 3; ++c) mt->m[3 * r + c][l] = kColMajor ? v[3 * c + r] : v[3 * r + c];
     }
   }
 }
 
-void StoreMatrices(const MatrixTile& mt, int n, bool colmajor, double* out) {
-  for (int l = 0; l < n; ++l) {
-    double* o = out + 9 * l;
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) o[colmajor ? 3 * c + r : 3 * r + c] = mt.m[3 * r + c][l];
-    }
-  }
+ORIENT_KERNEL void LoadMatrices(const double* in, int n, bool colmajor, MatrixTile* mt) {
+  colmajor ? LoadMatrices<true>(in, n, mt) : LoadMatrices<false>(in, n, mt);
 }
 
 // A rotation matrix checked (CheckMatrix) and read by Shepperd's method (MatrixToQuat).
@@ -267,22 +281,51 @@ ORIENT_KERNEL void EncodeQuatLoop(const QuatTile& t, int n, double vsign, bool x
   }
 }
 
-ORIENT_KERNEL void EncodeMatrixLoop(const QuatTile& __restrict t, int n, double vsign,
-                                    MatrixTile* __restrict mt) {
+// R(q) of a unit q. The output goes through a TripleTile: the value at 9l + 3a + b of the
+// output (a, b = r, c row-major; c, r column-major) is kept at t3->c[b][3l + a]. Both this
+// loop and StoreTriples then move groups of three, which GCC vectorises; a group of nine (the
+// matrix straight to its place) it does not.
+struct TripleTile {
+  alignas(64) double c[3][3 * kTile];
+};
+
+template <bool kColMajor>
+ORIENT_INLINE void EncodeMatrix(const QuatTile& __restrict t, int n, double vsign,
+                                TripleTile* __restrict t3) {
+  double* __restrict c0 = t3->c[0];
+  double* __restrict c1 = t3->c[1];
+  double* __restrict c2 = t3->c[2];
   for (int l = 0; l < n; ++l) {
     const double w = t.w[l], x = vsign * t.x[l], y = vsign * t.y[l], z = vsign * t.z[l];
     const double xx = x * x, yy = y * y, zz = z * z;
     const double xy = x * y, xz = x * z, yz = y * z;
     const double wx = w * x, wy = w * y, wz = w * z;
-    mt->m[0][l] = 1 - 2 * (yy + zz);
-    mt->m[1][l] = 2 * (xy - wz);
-    mt->m[2][l] = 2 * (xz + wy);
-    mt->m[3][l] = 2 * (xy + wz);
-    mt->m[4][l] = 1 - 2 * (xx + zz);
-    mt->m[5][l] = 2 * (yz - wx);
-    mt->m[6][l] = 2 * (xz - wy);
-    mt->m[7][l] = 2 * (yz + wx);
-    mt->m[8][l] = 1 - 2 * (xx + yy);
+    const double m00 = 1 - 2 * (yy + zz), m01 = 2 * (xy - wz), m02 = 2 * (xz + wy);
+    const double m10 = 2 * (xy + wz), m11 = 1 - 2 * (xx + zz), m12 = 2 * (yz - wx);
+    const double m20 = 2 * (xz - wy), m21 = 2 * (yz + wx), m22 = 1 - 2 * (xx + yy);
+    c0[3 * l] = m00;
+    c1[3 * l] = kColMajor ? m10 : m01;
+    c2[3 * l] = kColMajor ? m20 : m02;
+    c0[3 * l + 1] = kColMajor ? m01 : m10;
+    c1[3 * l + 1] = m11;
+    c2[3 * l + 1] = kColMajor ? m21 : m12;
+    c0[3 * l + 2] = kColMajor ? m02 : m20;
+    c1[3 * l + 2] = kColMajor ? m12 : m21;
+    c2[3 * l + 2] = m22;
+  }
+}
+
+ORIENT_KERNEL void EncodeMatrixLoop(const QuatTile& t, int n, double vsign, bool colmajor,
+                                    TripleTile* t3) {
+  colmajor ? EncodeMatrix<true>(t, n, vsign, t3) : EncodeMatrix<false>(t, n, vsign, t3);
+}
+
+ORIENT_KERNEL void StoreTriples(const TripleTile& __restrict t3, int n,
+                                double* __restrict out) {
+  for (int r = 0; r < 3 * n; ++r) {
+    out[3 * r] = t3.c[0][r];
+    out[3 * r + 1] = t3.c[1][r];
+    out[3 * r + 2] = t3.c[2][r];
   }
 }
 
@@ -395,12 +438,13 @@ ORIENT_KERNEL void EulerDegreesLoop(int n, double middle_lo, double middle_hi,
 
 }  // namespace
 
-int DecodeTile(const Layout& L, const double* in, int n, QuatTile* t, SampleStatus* st) {
+int DecodeTile(const Layout& L, const double* in, int n, bool unit, QuatTile* t,
+               SampleStatus* st) {
   alignas(64) double slow[kTile];
   bool vector_path = true;
   switch (L.repr) {
     case Representation::kQuaternion:
-      DecodeQuatLoop(in, n, L.xyzw, t, slow);
+      DecodeQuatLoop(in, n, L.xyzw, unit, t, slow);
       break;
     case Representation::kEuler:
     case Representation::kYpr:
@@ -434,17 +478,23 @@ int DecodeTile(const Layout& L, const double* in, int n, QuatTile* t, SampleStat
       vector_path = false;
   }
   if (vector_path && L.passive) ConjugateLoop(n, t);
+  // SampleStatus() is all zero bits: one memset, where a fill stores field by field.
+  static_assert(static_cast<int>(SampleError::kNone) == 0, "a zeroed status must be ok");
+  std::memset(static_cast<void*>(st), 0, sizeof(SampleStatus) * n);
   int bad = 0;
-  for (int l = 0; l < n; ++l) {
-    st[l] = SampleStatus();
-    if (vector_path && slow[l] == 0) continue;
-    Quat q;
-    if (!Decode(L, in + l * L.width, &q, &st[l])) {
-      q = {1, 0, 0, 0};
-      ++bad;
+  if (!vector_path || AnySet(slow, n)) {
+    // The scalar reference takes every lane the fast path left.
+    for (int l = 0; l < n; ++l) {
+      if (vector_path && slow[l] == 0) continue;
+      Quat q;
+      if (!Decode(L, in + l * L.width, &q, &st[l], unit)) {
+        q = {1, 0, 0, 0};
+        ++bad;
+      }
+      t->w[l] = q.w, t->x[l] = q.x, t->y[l] = q.y, t->z[l] = q.z;
     }
-    t->w[l] = q.w, t->x[l] = q.x, t->y[l] = q.y, t->z[l] = q.z;
   }
+  t->bad = bad;
   return bad;
 }
 
@@ -458,15 +508,16 @@ void ChangeFrameTile(const FrameChange::Exact& e, int n, QuatTile* t) {
 
 void EncodeTile(const Layout& L, const QuatTile& t, int n, double* out, SampleStatus* st) {
   const double vsign = L.passive ? -1.0 : 1.0;
+  bool encoder_may_fail = false;
   switch (L.repr) {
     case Representation::kQuaternion:
       EncodeQuatLoop(t, n, vsign, L.xyzw, out);
       break;
     case Representation::kMatrix:
     {
-      MatrixTile mt;
-      EncodeMatrixLoop(t, n, vsign, &mt);
-      StoreMatrices(mt, n, L.colmajor, out);
+      TripleTile t3;
+      EncodeMatrixLoop(t, n, vsign, L.colmajor, &t3);
+      StoreTriples(t3, n, out);
     }
       break;
     case Representation::kEuler:
@@ -488,14 +539,19 @@ void EncodeTile(const Layout& L, const QuatTile& t, int n, double* out, SampleSt
       if (L.degrees) {
         EulerDegreesLoop(n, p.proper ? 0.0 : -90.0, p.proper ? 180.0 : 90.0, out);
       }
-      for (int l = 0; l < n; ++l) st[l].gimbal_lock = locked[l] != 0;
+      // Statuses fresh from DecodeTile have every flag clear already.
+      if (t.bad < 0 || AnySet(locked, n)) {
+        for (int l = 0; l < n; ++l) st[l].gimbal_lock = locked[l] != 0;
+      }
       break;
     }
     default:
+      encoder_may_fail = true;
       for (int l = 0; l < n; ++l) {
         if (st[l].ok()) Encode(L, {t.w[l], t.x[l], t.y[l], t.z[l]}, out + l * L.width, &st[l]);
       }
   }
+  if (t.bad == 0 && !encoder_may_fail) return;
   for (int l = 0; l < n; ++l) {
     if (st[l].ok()) continue;
     st[l].gimbal_lock = false;

@@ -26,12 +26,16 @@ struct QuatTile {
   alignas(64) double x[kTile];
   alignas(64) double y[kTile];
   alignas(64) double z[kTile];
+  // How many samples DecodeTile rejected; -1, not known: EncodeTile reads the statuses.
+  int bad = -1;
 };
 
 // Reads n ≤ kTile samples of L from in (n·L.width values). Sets st[i] for each; a bad
-// sample's quaternion is the identity (so later stages stay finite). Returns the number of
-// bad samples.
-int DecodeTile(const Layout& L, const double* in, int n, QuatTile* t, SampleStatus* st);
+// sample's quaternion is the identity (so later stages stay finite). unit = false (for a
+// scale-free encoder, codec.h EncodeIsScaleFree) lets a quaternion input keep its scale, as
+// Decode does. Returns the number of bad samples, also left in t->bad.
+int DecodeTile(const Layout& L, const double* in, int n, bool unit, QuatTile* t,
+               SampleStatus* st);
 
 // Turns n quaternions of the tile from one frame to another.
 void ChangeFrameTile(const FrameChange::Exact& change, int n, QuatTile* t);

@@ -55,8 +55,30 @@ inline double HalfSinc(double theta) {
   return std::sin(theta / 2) / theta;
 }
 
-inline bool DecodeQuaternion(const double* v, bool xyzw, Quat* q, SampleStatus* st) {
+// Whether Encode(L) gives the same values for every positive scale of its quaternion: the
+// Euler angles do (atan2 of component pairs). For them a quaternion input is not normalised
+// (see DecodeQuaternion), which saves a square root, a division and a rounding.
+inline bool EncodeIsScaleFree(const Layout& L) {
+  return L.repr == Representation::kEuler || L.repr == Representation::kYpr ||
+         L.repr == Representation::kRpy;
+}
+
+// The norms² a quaternion input may keep for a scale-free encoder: their squares neither
+// overflow nor vanish. Below it lies kMinQuaternionNorm², which is rejected.
+inline constexpr double kMinRawNorm2 = 1e-17;
+inline constexpr double kMaxRawNorm2 = 1e290;
+
+// unit = false: a quaternion whose norm² is within [kMinRawNorm2, kMaxRawNorm2] is returned
+// as given, for a scale-free encoder; any other is normalised (or rejected) as with unit.
+inline bool DecodeQuaternion(const double* v, bool xyzw, bool unit, Quat* q, SampleStatus* st) {
   const Quat raw = xyzw ? Quat{v[3], v[0], v[1], v[2]} : Quat{v[0], v[1], v[2], v[3]};
+  if (!unit) {
+    const double n2 = raw.w * raw.w + raw.x * raw.x + raw.y * raw.y + raw.z * raw.z;
+    if (n2 >= kMinRawNorm2 && n2 <= kMaxRawNorm2) {
+      *q = raw;
+      return true;
+    }
+  }
   const double norm = Norm4(raw.w, raw.x, raw.y, raw.z);
   if (norm < kMinQuaternionNorm) return Reject(st, SampleError::kQuaternionNormTooSmall, norm);
   *q = Normalized(raw, norm);
@@ -124,15 +146,17 @@ inline Quat MrpToQuat(double x, double y, double z) {
   return {(1 - n2) * d, 2 * x * d, 2 * y * d, 2 * z * d};
 }
 
-// Reads one sample. Returns false (with st filled) for a bad one.
-inline bool Decode(const Layout& L, const double* v, Quat* q, SampleStatus* st) {
+// Reads one sample. Returns false (with st filled) for a bad one. unit = false: see
+// DecodeQuaternion.
+inline bool Decode(const Layout& L, const double* v, Quat* q, SampleStatus* st,
+                   bool unit = true) {
   for (int i = 0; i < L.width; ++i) {
     if (!std::isfinite(v[i])) return Reject(st, SampleError::kNonFinite, v[i], i);
   }
   const double scale = L.degrees ? kRadPerDeg : 1.0;
   switch (L.repr) {
     case Representation::kQuaternion:
-      if (!DecodeQuaternion(v, L.xyzw, q, st)) return false;
+      if (!DecodeQuaternion(v, L.xyzw, unit, q, st)) return false;
       break;
     case Representation::kEuler:
     case Representation::kYpr:

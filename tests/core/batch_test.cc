@@ -41,7 +41,9 @@ double WorstDifference(const std::string& from, const std::string& to,
   for (size_t i = 0; i < n; ++i) {
     SampleStatus st;
     internal::Quat q;
-    const bool ok = internal::Decode(lf, &in[i * c->input_width()], &q, &st);
+    // As the batch: a quaternion kept at its own scale for a scale-free (Euler) output.
+    const bool ok = internal::Decode(lf, &in[i * c->input_width()], &q, &st,
+                                     !internal::EncodeIsScaleFree(lt));
     EXPECT_EQ(status[i].error, st.error) << from << " sample " << i;
     if (!ok) continue;
     std::vector<double> ref(c->output_width());

@@ -825,8 +825,11 @@ TEST(ConvertHalves, ToQuaternionsThenFromQuaternionsIsConvertBatch) {
       if (i == 5) continue;
       ASSERT_TRUE(status[i].ok()) << i;
       EXPECT_EQ(status[i].gimbal_lock, whole.status[i].gimbal_lock) << i;
+      // To rounding, relative to the value: the halves normalise a quaternion input, which
+      // the whole batch skips for a scale-free (Euler) output.
       for (int k = 0; k < t.Count(); ++k) {
-        ASSERT_NEAR(out[i * t.Count() + k], whole.out[i * t.Count() + k], kElementTol)
+        const double want = whole.out[i * t.Count() + k];
+        ASSERT_NEAR(out[i * t.Count() + k], want, kElementTol * std::fmax(1, std::fabs(want)))
             << "sample " << i << " value " << k;
       }
     }
