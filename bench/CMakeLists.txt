@@ -15,6 +15,11 @@ if(BUILD_TESTING)
   # Not a timing check: proves every benchmark still runs.
   add_test(NAME orient_core_bench_runs
            COMMAND orient_core_bench --benchmark_min_time=0.001 --benchmark_filter=.)
+  # The scipy comparison (bench/scipy_compare.py), on a tiny batch: that it runs, no timing.
+  add_test(NAME bench.scipy_compare_runs
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scipy_compare.py
+                   --bench=$<TARGET_FILE:orient_core_bench> --samples=2000 --repeats=1
+                   --min_time=0.001 --json)
 endif()
 
 # The service benchmark: orient_load drives orientd and the echo baseline orient_echo.
@@ -32,5 +37,11 @@ if(TARGET orientd)
     # Not a timing check: proves the load tool and the echo baseline still run end to end.
     add_test(NAME orient_load_runs
              COMMAND orient_load --seconds=0.05 --batch=16 --streams=2 --json)
+    # The Python client against raw grpcio (bench/python_stream.py), briefly: that it runs.
+    add_test(NAME bench.python_stream_runs
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_stream.py
+                     --orientd=$<TARGET_FILE:orientd> --seconds=0.2 --rounds=1 --json)
+    set_tests_properties(bench.python_stream_runs PROPERTIES
+      ENVIRONMENT "ORIENT_PYTHON_DIR=${ORIENT_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1")
   endif()
 endif()

@@ -1,10 +1,12 @@
 // The core benchmark: each conversion through Orient's batch API (BM_Orient_*), through
 // Eigen 3.4's own route (BM_Eigen_*), and, where it applies, through a plain hard-coded
-// vectorised formula (BM_Plain_*), over the same 4,096 random samples per iteration.
-// Results are items (samples) per second; docs/performance.md holds the tables.
+// vectorised formula (BM_Plain_*), over the same 4,096 random samples per iteration
+// (ORIENT_BENCH_BATCH=N in the environment for another size: bench/scipy_compare.py takes
+// 1,000,000). Results are items (samples) per second; docs/performance.md holds the tables.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>
+#include <cstdlib>
 #include <random>
 #include <string>
 #include <vector>
@@ -15,7 +17,13 @@
 
 namespace {
 
-constexpr int kBatch = 4096;
+int BatchFromEnvironment() {
+  const char* n = std::getenv("ORIENT_BENCH_BATCH");
+  const int batch = n != nullptr ? std::atoi(n) : 4096;
+  return batch > 0 ? batch : 4096;
+}
+
+const int kBatch = BatchFromEnvironment();
 
 std::vector<double> RandomQuaternions(int n) {
   std::mt19937_64 rng(42);

@@ -31,6 +31,8 @@ TEST_PACKAGES=(
   python3-matplotlib
   # tests/deploy reads the compose and Kubernetes YAML
   python3-yaml
+  # make bench compares the core with scipy's Rotation (bench/scipy_compare.py)
+  python3-scipy
 )
 
 # The packages owning every shared library build/bin/orientd and build/bin/orient link

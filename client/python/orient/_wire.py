@@ -2,11 +2,16 @@
 
 A batch on the wire is N samples packed into one ``repeated double`` (sample after sample, k
 values each, in the spec's order); the client side holds them as an (N, k) float64 array.
+
+The packed fields go between numpy and protobuf as bytes: a packed ``repeated double`` is the
+array's little-endian bytes behind a tag and a length. Building it from ``ndarray.tolist()``
+and reading it back through ``np.array(message.values)`` cost 30 µs and 55 µs per 1,024
+values here, the byte route about 2 µs each (bench/python_stream.py measures the client).
 """
 
 from __future__ import annotations
 
-from typing import List, Optional, Tuple
+from typing import Dict, List, Optional, Tuple
 
 import numpy as np
 
@@ -62,13 +67,80 @@ def as_timestamps(timestamps: Optional[object], n: int) -> Optional[np.ndarray]:
     return t.astype(np.int64, copy=False)
 
 
+# Field numbers of orient.v1 messages (convert.proto) read or written as bytes below.
+_SAMPLE_BATCH_VALUES = 1
+_BATCH_RESULT_VALUES = 2
+_BATCH_RESULT_GIMBAL_LOCK = 3
+_LENGTH_DELIMITED = 2
+
+
+def _varint(n: int) -> bytes:
+    out = bytearray()
+    while True:
+        low, n = n & 0x7F, n >> 7
+        if not n:
+            out.append(low)
+            return bytes(out)
+        out.append(low | 0x80)
+
+
+def _read_varint(data: bytes, i: int) -> Tuple[int, int]:
+    """Returns the varint at data[i:] and the offset after it."""
+    value = shift = 0
+    while True:
+        if i >= len(data):
+            raise ValueError("truncated varint")
+        byte = data[i]
+        i += 1
+        value |= (byte & 0x7F) << shift
+        shift += 7
+        if not byte & 0x80:
+            return value, i
+
+
+def _length_delimited_fields(data: bytes) -> Optional[Dict[int, List[Tuple[int, int]]]]:
+    """Returns, for each length-delimited field of a serialized message, the (offset, length)
+    of its chunks in order; None if the bytes hold a wire type this reader does not skip."""
+    fields: Dict[int, List[Tuple[int, int]]] = {}
+    i = 0
+    try:
+        while i < len(data):
+            key, i = _read_varint(data, i)
+            number, wire_type = key >> 3, key & 7
+            if wire_type == 0:
+                _, i = _read_varint(data, i)
+            elif wire_type == 1:
+                i += 8
+            elif wire_type == 5:
+                i += 4
+            elif wire_type == _LENGTH_DELIMITED:
+                length, i = _read_varint(data, i)
+                fields.setdefault(number, []).append((i, length))
+                i += length
+            else:
+                return None
+    except ValueError:
+        return None
+    return fields if i == len(data) else None
+
+
+def _packed(data: bytes, chunks: List[Tuple[int, int]], dtype: str) -> np.ndarray:
+    """A writable array of the packed chunks' fixed-width values."""
+    parts = [np.frombuffer(data, dtype=dtype, count=n // np.dtype(dtype).itemsize, offset=o)
+             for o, n in chunks]
+    return parts[0].copy() if len(parts) == 1 else np.concatenate(parts)
+
+
 def fill_batch(
     batch: convert_pb2.SampleBatch, samples: np.ndarray, timestamps: Optional[np.ndarray]
 ) -> None:
     """Packs an (N, k) array (and N timestamps) into a SampleBatch."""
-    batch.values.extend(samples.ravel().tolist())
+    raw = np.ascontiguousarray(samples, dtype="<f8").tobytes()
+    if raw:
+        tag = _varint(_SAMPLE_BATCH_VALUES << 3 | _LENGTH_DELIMITED)
+        batch.MergeFromString(tag + _varint(len(raw)) + raw)
     if timestamps is not None:
-        batch.timestamps_ns.extend(timestamps.tolist())
+        batch.timestamps_ns.extend(timestamps.tolist())  # varints: no byte route
 
 
 def output_count(result: convert_pb2.BatchResult) -> int:
@@ -76,18 +148,26 @@ def output_count(result: convert_pb2.BatchResult) -> int:
     return result.output_count or result.sample_count
 
 
-def result_values(result: convert_pb2.BatchResult, m: int) -> np.ndarray:
-    """Returns the result's values as an (M, m) array (NaN rows for rejected samples)."""
+def result_arrays(result: convert_pb2.BatchResult, m: int) -> Tuple[np.ndarray, np.ndarray]:
+    """Returns the result's values as an (M, m) array (NaN rows for rejected samples) and its
+    M gimbal-lock flags (all False when the output is not Euler angles)."""
     n = output_count(result)
-    values = np.array(result.values, dtype=np.float64)
-    return values.reshape(n, m) if n else np.empty((0, m))
-
-
-def result_gimbal(result: convert_pb2.BatchResult) -> np.ndarray:
-    """Returns N gimbal-lock flags (all False when the output is not Euler angles)."""
-    if len(result.gimbal_lock):
-        return np.array(result.gimbal_lock, dtype=bool)
-    return np.zeros(output_count(result), dtype=bool)
+    data = result.SerializeToString()
+    fields = _length_delimited_fields(data)
+    values = gimbal = None
+    if fields is not None:
+        chunks = fields.get(_BATCH_RESULT_VALUES)
+        values = _packed(data, chunks, "<f8") if chunks else np.empty(0)
+        chunks = fields.get(_BATCH_RESULT_GIMBAL_LOCK)
+        gimbal = _packed(data, chunks, "u1") != 0 if chunks else np.zeros(0, dtype=bool)
+    if values is None or values.size != len(result.values) or gimbal.size != len(
+        result.gimbal_lock
+    ):  # not the layout this reader expects: the slow route, which always works
+        values = np.array(result.values, dtype=np.float64)
+        gimbal = np.array(result.gimbal_lock, dtype=bool)
+    if not gimbal.size:
+        gimbal = np.zeros(n, dtype=bool)
+    return (values.reshape(n, m) if n else np.empty((0, m))), gimbal
 
 
 def result_timestamps(result: convert_pb2.BatchResult) -> Optional[np.ndarray]:

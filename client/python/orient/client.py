@@ -149,9 +149,9 @@ class Client:
                     f"Convert answered {response.result.sample_count} samples for "
                     f"{chunk.shape[0]} sent (rows {start} to {start + chunk.shape[0] - 1})",
                 )
-            out[start : start + chunk.shape[0]] = _wire.result_values(
+            out[start : start + chunk.shape[0]] = _wire.result_arrays(
                 response.result, info.output_width
-            )
+            )[0]
             errors.extend(_wire.sample_errors(response.result, offset=start))
             start += chunk.shape[0]
             if start >= n:
@@ -318,10 +318,11 @@ class Client:
                         f"{result.sample_count} samples ({len(result.values)} values) for {n} "
                         "sent",
                     )
+                values, gimbal_lock = _wire.result_arrays(result, info.output_width)
                 yield StreamResult(
                     sequence=sequence,
-                    values=_wire.result_values(result, info.output_width),
-                    gimbal_lock=_wire.result_gimbal(result),
+                    values=values,
+                    gimbal_lock=gimbal_lock,
                     errors=_wire.sample_errors(result),
                     timestamps_ns=_wire.result_timestamps(result),
                     conversion=conversion,

@@ -1,0 +1,81 @@
+"""The byte route between numpy and the packed fields (orient._wire) gives exactly what the
+protobuf API gives, for every shape of message it may meet."""
+
+import numpy as np
+import pytest
+
+from orient import _wire
+from orient._proto import convert_pb2
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(2026)
+
+
+@pytest.mark.parametrize("shape", [(0, 4), (1, 4), (256, 4), (33, 9), (5, 3)])
+def test_fill_batch_serializes_as_the_protobuf_api_does(rng, shape):
+    samples = rng.normal(size=shape)
+    samples[0:1] = [np.nan] * shape[1] if shape[0] else samples[0:1]  # NaN goes through as is
+    ours = convert_pb2.SampleBatch()
+    _wire.fill_batch(ours, samples, None)
+    theirs = convert_pb2.SampleBatch()
+    theirs.values.extend(samples.ravel().tolist())
+    assert ours.SerializeToString() == theirs.SerializeToString()
+    np.testing.assert_array_equal(np.array(ours.values), samples.ravel())
+
+
+def test_fill_batch_takes_fortran_order_and_timestamps(rng):
+    samples = np.asfortranarray(rng.normal(size=(7, 4)))
+    timestamps = np.arange(7, dtype=np.int64) * 10**9
+    batch = convert_pb2.SampleBatch()
+    _wire.fill_batch(batch, samples, timestamps)
+    np.testing.assert_array_equal(np.array(batch.values), samples.ravel(order="C"))
+    assert list(batch.timestamps_ns) == timestamps.tolist()
+
+
+def _result(values, gimbal, n):
+    result = convert_pb2.BatchResult(sample_count=n, output_count=n)
+    result.values.extend(values)
+    result.gimbal_lock.extend(gimbal)
+    result.errors.add(index=1, code=1, message="value 0 is NaN")
+    return result
+
+
+@pytest.mark.parametrize("n,m", [(0, 3), (1, 3), (256, 4), (100, 9)])
+def test_result_arrays_match_the_protobuf_api(rng, n, m):
+    values = rng.normal(size=n * m).tolist()
+    gimbal = (rng.random(n) < 0.3).tolist() if m == 3 else []
+    got_values, got_gimbal = _wire.result_arrays(_result(values, gimbal, n), m)
+    assert got_values.shape == (n, m)
+    np.testing.assert_array_equal(got_values.ravel(), np.array(values))
+    expected_gimbal = np.array(gimbal, dtype=bool) if gimbal else np.zeros(n, dtype=bool)
+    np.testing.assert_array_equal(got_gimbal, expected_gimbal)
+    assert got_values.flags.writeable and got_gimbal.flags.writeable
+
+
+def test_result_arrays_of_a_message_merged_from_pieces(rng):
+    # Two serialized pieces concatenated hold the packed field in two chunks; the reader joins
+    # them (or, once protobuf re-serializes the merged message, reads the one chunk).
+    first, second = rng.normal(size=6).tolist(), rng.normal(size=6).tolist()
+    piece_a = convert_pb2.BatchResult(sample_count=4, output_count=4)
+    piece_a.values.extend(first)
+    piece_b = convert_pb2.BatchResult()
+    piece_b.values.extend(second)
+    merged = convert_pb2.BatchResult()
+    merged.MergeFromString(piece_a.SerializeToString() + piece_b.SerializeToString())
+    values, gimbal = _wire.result_arrays(merged, 3)
+    np.testing.assert_array_equal(values.ravel(), np.array(first + second))
+    assert values.shape == (4, 3) and not gimbal.any()
+
+
+def test_length_delimited_fields_reject_truncated_bytes():
+    data = _result([1.0, 2.0, 3.0], [True], 1).SerializeToString()
+    assert _wire._length_delimited_fields(data) is not None
+    assert _wire._length_delimited_fields(data[:-3]) is None
+
+
+def test_packed_joins_chunks():
+    data = np.arange(6, dtype="<f8").tobytes()
+    joined = _wire._packed(data, [(0, 16), (24, 24)], "<f8")
+    np.testing.assert_array_equal(joined, [0.0, 1.0, 3.0, 4.0, 5.0])
