@@ -25,9 +25,11 @@ endif()
 # The service benchmark: orient_load drives orientd and the echo baseline orient_echo.
 if(TARGET orientd)
   add_executable(orient_echo echo_server.cc)
+  target_include_directories(orient_echo PRIVATE ${PROJECT_SOURCE_DIR})  # server/malloc_tuning.h
   target_link_libraries(orient_echo PRIVATE orient::proto absl::flags absl::flags_parse
                         orient::warnings)
   add_executable(orient_load load.cc)
+  target_include_directories(orient_load PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(orient_load PRIVATE orient::proto absl::flags absl::flags_parse
                         absl::flags_usage absl::str_format absl::strings orient::warnings)
   target_compile_definitions(orient_load PRIVATE

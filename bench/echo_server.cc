@@ -15,8 +15,10 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "orient/v1/orient_service.grpc.pb.h"
+#include "server/malloc_tuning.h"
 
 ABSL_FLAG(std::string, listen, "127.0.0.1:0", "Address to listen on (loopback by default).");
+ABSL_FLAG(bool, tune_malloc, true, "The same malloc settings as orientd's --tune_malloc.");
 
 namespace {
 
@@ -82,6 +84,7 @@ int main(int argc, char** argv) {
   sigaddset(&signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
   absl::ParseCommandLine(argc, argv);
+  if (absl::GetFlag(FLAGS_tune_malloc)) orient::server::TuneMallocForMessages();
   const std::string listen = absl::GetFlag(FLAGS_listen);
   EchoService service;
   int port = 0;

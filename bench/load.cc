@@ -32,6 +32,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "orient/v1/orient_service.grpc.pb.h"
+#include "server/malloc_tuning.h"
 
 ABSL_FLAG(std::string, orientd, ORIENT_LOAD_ORIENTD, "Path of the orientd binary.");
 ABSL_FLAG(std::string, echo, ORIENT_LOAD_ECHO, "Path of the orient_echo baseline binary.");
@@ -40,6 +41,9 @@ ABSL_FLAG(int, streams, 0, "Concurrent streams (or unary threads); 0 runs 1 and 
 ABSL_FLAG(double, seconds, 2.0, "Length of each measurement, per server and round.");
 ABSL_FLAG(std::string, modes, "stream,pingpong,unary", "Which measurements, comma-separated.");
 ABSL_FLAG(bool, json, false, "One JSON object per measurement instead of a table.");
+ABSL_FLAG(bool, tune_malloc, true,
+          "The malloc settings of server/malloc_tuning.h in this client and both servers "
+          "(false: glibc's defaults in all three).");
 
 namespace {
 
@@ -64,7 +68,7 @@ std::chrono::system_clock::time_point Deadline(double seconds) {
 // A server process on a loopback port of its own choosing, stopped with SIGTERM.
 class Child {
  public:
-  explicit Child(const std::string& path) {
+  Child(const std::string& path, bool tune_malloc) {
     int fds[2];
     if (pipe(fds) != 0) return;
     pid_ = fork();
@@ -74,7 +78,9 @@ class Child {
       close(fds[1]);
       const int null = open("/dev/null", O_WRONLY);  // the servers' logs are not the results
       if (null >= 0) dup2(null, STDERR_FILENO);
-      execl(path.c_str(), path.c_str(), "--listen=127.0.0.1:0", static_cast<char*>(nullptr));
+      execl(path.c_str(), path.c_str(), "--listen=127.0.0.1:0",
+            tune_malloc ? "--tune_malloc=true" : "--tune_malloc=false",
+            static_cast<char*>(nullptr));
       _exit(127);
     }
     close(fds[1]);
@@ -261,8 +267,11 @@ int main(int argc, char** argv) {
   if (absl::GetFlag(FLAGS_batch) > 0) batches = {absl::GetFlag(FLAGS_batch)};
   if (absl::GetFlag(FLAGS_streams) > 0) streams = {absl::GetFlag(FLAGS_streams)};
   const bool json = absl::GetFlag(FLAGS_json);
+  const bool tune_malloc = absl::GetFlag(FLAGS_tune_malloc);
+  if (tune_malloc) orient::server::TuneMallocForMessages();
 
-  Child orient(absl::GetFlag(FLAGS_orientd)), echo(absl::GetFlag(FLAGS_echo));
+  Child orient(absl::GetFlag(FLAGS_orientd), tune_malloc);
+  Child echo(absl::GetFlag(FLAGS_echo), tune_malloc);
   if (orient.address().empty() || echo.address().empty()) {
     std::fprintf(stderr, "orient_load: could not start %s and %s\n",
                  absl::GetFlag(FLAGS_orientd).c_str(), absl::GetFlag(FLAGS_echo).c_str());

@@ -209,7 +209,11 @@ std::optional<grpc::Status> ConvertStreamReactor::ContinueLocked() {
     }
   } else if (!writing_ && ready_count_ > 0) {
     writing_ = true;
-    StartWrite(ready_[ready_head_]);
+    // Corked while another answer is already waiting: gRPC may then send both in one go. The
+    // last one waiting is written uncorked, so nothing stays buffered.
+    grpc::WriteOptions options;
+    if (ready_count_ > 1) options.set_buffer_hint();
+    StartWrite(ready_[ready_head_], options);
   }
   if (!reading_ && !converting_ && !read_closed_ && !stopped_ && !cancelled_ &&
       !end_.has_value() && !free_.empty()) {

@@ -30,6 +30,7 @@
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
 #include "server/log.h"
+#include "server/malloc_tuning.h"
 #include "server/orient_service.h"
 #include "server/service_options.h"
 
@@ -41,6 +42,9 @@ ABSL_FLAG(int, max_batch, orient::server::ServiceOptions().max_batch,
 ABSL_FLAG(int64_t, max_message_bytes, orient::server::ServiceOptions().max_message_bytes,
           "Largest message received or sent, in bytes.");
 ABSL_FLAG(int, worker_threads, 0, "Threads converting batches; 0 means one per CPU.");
+ABSL_FLAG(bool, tune_malloc, true,
+          "Keep large message buffers in the heap for reuse (glibc mmap and trim thresholds "
+          "fixed; see server/malloc_tuning.h). false keeps glibc's defaults.");
 ABSL_FLAG(absl::Duration, shutdown_grace, absl::Seconds(10),
           "On SIGINT/SIGTERM, how long open streams are still served before they are ended "
           "with UNAVAILABLE.");
@@ -69,6 +73,9 @@ int main(int argc, char** argv) {
 
   absl::SetProgramUsageMessage("The Orient orientation-conversion gRPC server.");
   absl::ParseCommandLine(argc, argv);
+  if (absl::GetFlag(FLAGS_tune_malloc) && !orient::server::TuneMallocForMessages()) {
+    orient::server::Log("warning: glibc refused the malloc settings; its defaults stay");
+  }
 
   orient::server::ServiceOptions options;
   options.max_batch = absl::GetFlag(FLAGS_max_batch);
