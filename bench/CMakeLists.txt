@@ -28,7 +28,18 @@ if(TARGET orientd)
   target_compile_definitions(orient_load PRIVATE
     ORIENT_LOAD_ORIENTD="$<TARGET_FILE:orientd>" ORIENT_LOAD_ECHO="$<TARGET_FILE:orient_echo>")
   add_dependencies(orient_load orientd orient_echo)
+  # The soak: bounded load with orientd's RSS over time (docs/reliability.md).
+  add_executable(orient_soak soak.cc)
+  target_link_libraries(orient_soak PRIVATE orient::proto absl::flags absl::flags_parse
+                        absl::flags_usage absl::str_format absl::strings absl::synchronization
+                        orient::warnings)
+  target_compile_definitions(orient_soak PRIVATE ORIENT_SOAK_ORIENTD="$<TARGET_FILE:orientd>")
+  add_dependencies(orient_soak orientd)
   if(BUILD_TESTING)
+    # A short soak: no error, and RSS flat (within 64 MiB) after the warm-up; no timing check.
+    add_test(NAME orient_soak_short
+             COMMAND orient_soak --seconds=20 --streams=8 --unary_clients=4 --check)
+    set_tests_properties(orient_soak_short PROPERTIES TIMEOUT 120 LABELS soak)
     # Not a timing check: proves the load tool and the echo baseline still run end to end.
     add_test(NAME orient_load_runs
              COMMAND orient_load --seconds=0.05 --batch=16 --streams=2 --json)

@@ -6,6 +6,8 @@ find_package(gRPC CONFIG REQUIRED)
 add_library(orient_server_lib
   convert_stream_reactor.cc
   describe.cc
+  limits.cc
+  listener_watch.cc
   log.cc
   orient_service.cc
   proto_convert.cc
@@ -22,7 +24,7 @@ target_link_libraries(orient_server_lib
          absl::synchronization absl::time absl::flat_hash_set
   PRIVATE orient::warnings)
 
-add_executable(orientd main.cc)
+add_executable(orientd main.cc limits_flags.cc)
 target_link_libraries(orientd PRIVATE
   orient_server_lib gRPC::grpc++_reflection absl::flags absl::flags_parse absl::flags_usage
   orient::warnings)

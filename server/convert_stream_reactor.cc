@@ -24,6 +24,10 @@ const char* CodeName(grpc::StatusCode code) {
       return "OK";
     case grpc::StatusCode::CANCELLED:
       return "CANCELLED";
+    case grpc::StatusCode::DEADLINE_EXCEEDED:
+      return "DEADLINE_EXCEEDED";
+    case grpc::StatusCode::RESOURCE_EXHAUSTED:
+      return "RESOURCE_EXHAUSTED";
     case grpc::StatusCode::INVALID_ARGUMENT:
       return "INVALID_ARGUMENT";
     case grpc::StatusCode::UNAVAILABLE:
@@ -55,14 +59,30 @@ std::string SummaryText(const StreamSummary& s) {
 ConvertStreamReactor::ConvertStreamReactor(grpc::CallbackServerContext* context,
                                            const ServiceOptions& options, WorkQueue* workers,
                                            StreamRegistry* registry)
-    : workers_(workers),
+    : context_(context),
+      workers_(workers),
       registry_(registry),
       id_(registry->NextId()),
       peer_(context->peer()),
       start_(absl::Now()),
       batches_(options) {
-  registry_->Add(this);
+  admitted_ = registry_->TryAdd(this, options.max_streams);
+  if (!admitted_) {
+    // Refused before any read: no reaction can run yet, so Finish needs no lock here.
+    grpc::Status refused(
+        grpc::StatusCode::RESOURCE_EXHAUSTED,
+        absl::StrCat("orientd: too many open streams: the limit is ", options.max_streams,
+                     " (--max_streams); close a stream or retry later"));
+    {
+      absl::MutexLock lock(&mu_);
+      finish_called_ = true;
+      end_ = refused;
+    }
+    Finish(refused);
+    return;
+  }
   absl::MutexLock lock(&mu_);
+  last_progress_ = start_;
   free_.reserve(kSlots);
   for (Response& slot : slots_) free_.push_back(&slot);
   ContinueLocked();  // the first read; nothing can end the stream before it
@@ -73,6 +93,7 @@ void ConvertStreamReactor::OnReadDone(bool ok) {
   {
     absl::MutexLock lock(&mu_);
     reading_ = false;
+    if (ok) last_progress_ = absl::Now();
     if (!ok) {
       // The client half-closed (or the call is gone): answer what is queued, then OK.
       read_closed_ = true;
@@ -238,6 +259,7 @@ void ConvertStreamReactor::OnWriteDone(bool ok) {
     --ready_count_;
     if (ok) {
       ++responses_;
+      last_progress_ = absl::Now();
     } else {
       write_failed_ = true;
       EndLocked(grpc::Status(grpc::StatusCode::CANCELLED, "the client went away"));
@@ -269,7 +291,38 @@ void ConvertStreamReactor::Stop(absl::StatusCode code, absl::string_view message
   if (finish.has_value()) Finish(*std::move(finish));
 }
 
+bool ConvertStreamReactor::EndIfIdle(absl::Time now, absl::Duration timeout) {
+  std::optional<grpc::Status> finish;
+  {
+    absl::MutexLock lock(&mu_);
+    if (finish_called_ || end_.has_value() || converting_ || now - last_progress_ < timeout) {
+      return false;
+    }
+    EndLocked(grpc::Status(
+        grpc::StatusCode::DEADLINE_EXCEEDED,
+        absl::StrCat("orientd: stream idle: no request read and no response written for ",
+                     absl::FormatDuration(timeout),
+                     " (--stream_idle_timeout); every request read was answered; open a new "
+                     "stream to continue")));
+    if (writing_) {
+      // The client stopped reading: the write would never finish, so Finish would wait for
+      // ever. Cancelling ends the call; OnCancel and OnWriteDone(false) clean up.
+      context_->TryCancel();
+      return true;
+    }
+    stopped_ = true;
+    finish = ContinueLocked();
+  }
+  if (finish.has_value()) Finish(*std::move(finish));
+  return true;
+}
+
 void ConvertStreamReactor::OnDone() {
+  if (!admitted_) {
+    Log("stream %d refused peer=%s: --max_streams reached, status=RESOURCE_EXHAUSTED", id_, peer_);
+    delete this;
+    return;
+  }
   {
     absl::MutexLock lock(&mu_);
     const grpc::Status& end = end_.has_value() ? *end_ : grpc::Status::OK;

@@ -35,6 +35,9 @@
 //  - a request has a bad spec or a malformed batch: the responses before it are written, then
 //    INVALID_ARGUMENT with a message naming the request's sequence and the word or counts;
 //  - Stop (shutdown grace over): no new read; what was read is answered, then `code`;
+//  - more than options.max_streams open: refused at once with RESOURCE_EXHAUSTED;
+//  - no progress for options.stream_idle_timeout (EndIfIdle): as Stop, with DEADLINE_EXCEEDED;
+//    a stream stuck writing to a client that does not read is cancelled instead;
 //  - the client cancels or a write fails: pending responses are dropped, the call is finished.
 #ifndef ORIENT_SERVER_CONVERT_STREAM_REACTOR_H_
 #define ORIENT_SERVER_CONVERT_STREAM_REACTOR_H_
@@ -75,6 +78,11 @@ class ConvertStreamReactor final
   // any thread, any number of times; a stream already ending keeps its first status.
   void Stop(absl::StatusCode code, absl::string_view message);
 
+  // Ends the stream, as Stop with DEADLINE_EXCEEDED, if nothing was read or written since
+  // `now - timeout` and no conversion is running; a stream blocked writing to a client that
+  // does not read is cancelled. Returns true if it ended the stream. Safe from any thread.
+  bool EndIfIdle(absl::Time now, absl::Duration timeout);
+
   void OnReadDone(bool ok) override;
   void OnWriteDone(bool ok) override;
   void OnCancel() override;
@@ -97,11 +105,13 @@ class ConvertStreamReactor final
   void EndLocked(grpc::Status status) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
 
   // Fixed at construction.
+  grpc::CallbackServerContext* const context_;  // valid until OnDone
   WorkQueue* const workers_;
   StreamRegistry* const registry_;
   const int64_t id_;
   const std::string peer_;
   const absl::Time start_;
+  bool admitted_ = false;  // registered (under the --max_streams limit); set in the constructor
 
   // The read-and-convert path. A read and a conversion never overlap (see the top of the
   // file), and each hands over to the next through mu_, so these need no lock of their own.
@@ -135,6 +145,7 @@ class ConvertStreamReactor final
   bool finish_called_ ABSL_GUARDED_BY(mu_) = false;
   std::optional<grpc::Status> end_ ABSL_GUARDED_BY(mu_);  // the status, once decided
   int64_t responses_ ABSL_GUARDED_BY(mu_) = 0;            // written
+  absl::Time last_progress_ ABSL_GUARDED_BY(mu_);        // last read or write done
 };
 
 }  // namespace orient::server

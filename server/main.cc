@@ -29,6 +29,8 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
+#include "server/limits.h"
+#include "server/limits_flags.h"
 #include "server/log.h"
 #include "server/orient_service.h"
 #include "server/service_options.h"
@@ -90,6 +92,14 @@ int main(int argc, char** argv) {
                  workers);
     return 2;
   }
+  const orient::server::ServerLimits limits = orient::server::LimitsFromFlags();
+  for (absl::Status s : {orient::server::AddStreamLimitsFromFlags(&options),
+                         orient::server::ValidateLimits(limits)}) {
+    if (!s.ok()) {
+      std::fprintf(stderr, "orientd: %s\n", std::string(s.message()).c_str());
+      return 2;
+    }
+  }
   if (workers == 0) workers = std::max(1u, std::thread::hardware_concurrency());
   if (grace < absl::ZeroDuration()) {
     std::fprintf(stderr, "orientd: --shutdown_grace must not be negative\n");
@@ -108,7 +118,9 @@ int main(int argc, char** argv) {
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   int port = 0;
+  orient::server::Log("%s", orient::server::RaiseOpenFileLimit(limits.open_files));
   grpc::ServerBuilder builder;
+  orient::server::ApplyLimits(limits, &builder);
   builder.AddListeningPort(listen, grpc::InsecureServerCredentials(), &port)
       .SetMaxReceiveMessageSize(static_cast<int>(options.max_message_bytes))
       .SetMaxSendMessageSize(static_cast<int>(options.max_message_bytes))
@@ -123,12 +135,17 @@ int main(int argc, char** argv) {
   health->SetServingStatus(orient::v1::OrientService::service_full_name(), true);
 
   const std::string address = BoundAddress(listen, port);
+  std::unique_ptr<orient::server::ListenerWatch> watch =
+      orient::server::ListenerWatchFromFlags(listen.substr(0, listen.rfind(':')), port);
+  if (watch != nullptr) watch->Start();
   std::printf("orientd listening on %s\n", address.c_str());
   std::fflush(stdout);
   orient::server::Log("serving on %s (max_batch=%d max_message_bytes=%d worker_threads=%d "
-                      "shutdown_grace=%s)",
+                      "shutdown_grace=%s max_streams=%d stream_idle_timeout=%s %s)",
                       address, options.max_batch, options.max_message_bytes, workers,
-                      absl::FormatDuration(grace));
+                      absl::FormatDuration(grace), options.max_streams,
+                      absl::FormatDuration(options.stream_idle_timeout),
+                      orient::server::LimitsText(limits));
 
   int sig = 0;
   sigwait(&signals, &sig);
@@ -142,6 +159,7 @@ int main(int argc, char** argv) {
     std::_Exit(1);
   }).detach();
 
+  if (watch != nullptr) watch->Stop();  // Shutdown closes the listener on purpose
   health->SetServingStatus(false);
   // Stops accepting calls and waits for those in flight; past the hard deadline it cancels
   // them (a backstop: the streams are ended cleanly below before that).

@@ -1,6 +1,10 @@
 #include "server/orient_service.h"
 
+#include <algorithm>
+
+#include "absl/time/clock.h"
 #include "core/convert.h"
+#include "server/log.h"
 #include "server/convert_stream_reactor.h"
 #include "server/describe.h"
 #include "server/proto_convert.h"
@@ -27,7 +31,24 @@ absl::Status ConvertOnce(const v1::ConvertRequest& request, const ServiceOptions
 OrientService::OrientService(const ServiceOptions& options, int worker_threads)
     : options_(options),
       describe_(BuildDescribeResponse(options)),
-      workers_(worker_threads) {}
+      workers_(worker_threads) {
+  const absl::Duration timeout = options_.stream_idle_timeout;
+  if (timeout <= absl::ZeroDuration()) return;
+  idle_sweep_ = std::thread([this, timeout] {
+    const absl::Duration every =
+        std::max(absl::Milliseconds(50), std::min(absl::Seconds(1), timeout / 4));
+    while (!stop_idle_sweep_.WaitForNotificationWithTimeout(every)) {
+      const int ended = streams_.EndIdle(absl::Now(), timeout);
+      if (ended > 0) Log("ended %d idle stream(s) (--stream_idle_timeout=%s)", ended,
+                         absl::FormatDuration(timeout));
+    }
+  });
+}
+
+OrientService::~OrientService() {
+  stop_idle_sweep_.Notify();
+  if (idle_sweep_.joinable()) idle_sweep_.join();
+}
 
 grpc::ServerUnaryReactor* OrientService::Convert(grpc::CallbackServerContext* context,
                                                  const v1::ConvertRequest* request,

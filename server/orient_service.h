@@ -12,10 +12,13 @@
 #ifndef ORIENT_SERVER_ORIENT_SERVICE_H_
 #define ORIENT_SERVER_ORIENT_SERVICE_H_
 
+#include <thread>
+
 #include <grpcpp/grpcpp.h>
 
 #include "absl/status/status.h"
 #include "absl/strings/string_view.h"
+#include "absl/synchronization/notification.h"
 #include "absl/time/time.h"
 #include "orient/v1/orient_service.grpc.pb.h"
 #include "server/service_options.h"
@@ -27,7 +30,10 @@ namespace orient::server {
 class OrientService final : public v1::OrientService::CallbackService {
  public:
   // `worker_threads`: threads converting batches (at least 1).
+  // With options.stream_idle_timeout > 0, a thread ends idle streams (checked several times
+  // per timeout, at most once a second); the destructor stops it.
   OrientService(const ServiceOptions& options, int worker_threads);
+  ~OrientService() override;
 
   grpc::ServerUnaryReactor* Convert(grpc::CallbackServerContext* context,
                                     const v1::ConvertRequest* request,
@@ -49,6 +55,8 @@ class OrientService final : public v1::OrientService::CallbackService {
  private:
   const ServiceOptions options_;
   const v1::DescribeResponse describe_;  // built once
+  absl::Notification stop_idle_sweep_;
+  std::thread idle_sweep_;  // joined by the destructor, before the members below go
   // Declared last, destroyed first: the queue's destructor runs the tasks still queued, which
   // may touch the registry.
   StreamRegistry streams_;

@@ -4,9 +4,11 @@
 
 namespace orient::server {
 
-void StreamRegistry::Add(ConvertStreamReactor* reactor) {
+bool StreamRegistry::TryAdd(ConvertStreamReactor* reactor, int limit) {
   absl::MutexLock lock(&mu_);
+  if (limit > 0 && static_cast<int>(open_.size()) >= limit) return false;
   open_.insert(reactor);
+  return true;
 }
 
 void StreamRegistry::Remove(ConvertStreamReactor* reactor) {
@@ -33,6 +35,13 @@ int StreamRegistry::StopAll(absl::StatusCode code, absl::string_view message) {
   absl::MutexLock lock(&mu_);
   for (ConvertStreamReactor* reactor : open_) reactor->Stop(code, message);
   return static_cast<int>(open_.size());
+}
+
+int StreamRegistry::EndIdle(absl::Time now, absl::Duration timeout) {
+  absl::MutexLock lock(&mu_);
+  int ended = 0;
+  for (ConvertStreamReactor* reactor : open_) ended += reactor->EndIfIdle(now, timeout) ? 1 : 0;
+  return ended;
 }
 
 int StreamRegistry::size() {

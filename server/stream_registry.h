@@ -1,6 +1,6 @@
 // StreamRegistry: the open ConvertStream reactors, so that shutdown can reach them.
 //
-//   registry.Add(reactor);           // in the reactor's constructor
+//   registry.TryAdd(reactor, limit); // in the reactor's constructor; false past the limit
 //   registry.Remove(reactor);        // in its OnDone, just before `delete this`
 //   registry.WaitUntilEmpty(deadline) || registry.StopAll(status);   // at shutdown
 //
@@ -25,7 +25,9 @@ class ConvertStreamReactor;
 
 class StreamRegistry {
  public:
-  void Add(ConvertStreamReactor* reactor);
+  // Registers `reactor` unless `limit` (> 0) streams are open already; returns whether it did.
+  bool TryAdd(ConvertStreamReactor* reactor, int limit);
+  void Add(ConvertStreamReactor* reactor) { TryAdd(reactor, 0); }
   void Remove(ConvertStreamReactor* reactor);
 
   // Returns a new stream id (1, 2, …) for the logs.
@@ -37,6 +39,10 @@ class StreamRegistry {
   // Asks every open stream to stop reading, answer what it has read, and finish with `status`
   // (see ConvertStreamReactor::Stop). Returns how many were asked. Does not wait.
   int StopAll(absl::StatusCode code, absl::string_view message);
+
+  // Ends every stream that has made no progress since `now - timeout`
+  // (ConvertStreamReactor::EndIfIdle). Returns how many.
+  int EndIdle(absl::Time now, absl::Duration timeout);
 
   int size();
 

@@ -2,7 +2,7 @@
 find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
 
-add_library(orient_server_testing STATIC orientd_process.cc test_util.cc)
+add_library(orient_server_testing STATIC corrupting_proxy.cc orientd_process.cc test_util.cc)
 target_include_directories(orient_server_testing PUBLIC ${PROJECT_SOURCE_DIR})
 # The binary under test, by path; built before the tests.
 target_compile_definitions(orient_server_testing PRIVATE ORIENTD_PATH="$<TARGET_FILE:orientd>")
@@ -27,6 +27,12 @@ orient_server_test(describe_test)
 orient_server_test(health_test)
 orient_server_test(shutdown_test)
 orient_server_test(stream_options_test)
+# The bad-input and fault matrix (docs/reliability.md); it drives our C++ client too.
+orient_server_test(fault_matrix_test)
+target_link_libraries(server_fault_matrix_test PRIVATE orient::client)
+# Limits that need a server of their own: descriptors exhausted (CVE-2023-4785), slow consumer.
+orient_server_test(limits_test)
+target_link_libraries(server_limits_test PRIVATE orient::client)
 target_compile_definitions(server_stream_options_test PRIVATE
   ORIENT_TEST_EXAMPLE_DATA="${PROJECT_SOURCE_DIR}/client/examples/data")
 

@@ -131,7 +131,8 @@ std::string StringField(int number, const std::string& value) {
 }  // namespace
 
 absl::StatusOr<std::unique_ptr<OrientdProcess>> OrientdProcess::Start(
-    const std::vector<std::string>& extra_flags, absl::Duration timeout) {
+    const std::vector<std::string>& extra_flags, absl::Duration timeout,
+    const std::string& stderr_path) {
   // Everything the child needs is built before fork: after it, only exec-safe calls.
   std::vector<std::string> args = {ORIENTD_PATH, "--listen=127.0.0.1:0"};
   args.insert(args.end(), extra_flags.begin(), extra_flags.end());
@@ -143,6 +144,13 @@ absl::StatusOr<std::unique_ptr<OrientdProcess>> OrientdProcess::Start(
   if (pipe2(fds, O_CLOEXEC) != 0) {
     return absl::InternalError(absl::StrCat("pipe2: ", std::strerror(errno)));
   }
+  int log_fd = -1;
+  if (!stderr_path.empty()) {
+    log_fd = open(stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (log_fd < 0) {
+      return absl::InternalError(absl::StrCat("open ", stderr_path, ": ", std::strerror(errno)));
+    }
+  }
   const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) return absl::InternalError(absl::StrCat("fork: ", std::strerror(errno)));
@@ -150,6 +158,7 @@ absl::StatusOr<std::unique_ptr<OrientdProcess>> OrientdProcess::Start(
     prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlive the test
     if (getppid() != parent) _exit(127);
     dup2(fds[1], STDOUT_FILENO);  // dup2 clears O_CLOEXEC on the copy
+    if (log_fd >= 0) dup2(log_fd, STDERR_FILENO);
     sigset_t none;
     sigemptyset(&none);
     sigprocmask(SIG_SETMASK, &none, nullptr);
@@ -157,6 +166,7 @@ absl::StatusOr<std::unique_ptr<OrientdProcess>> OrientdProcess::Start(
     _exit(127);
   }
   close(fds[1]);
+  if (log_fd >= 0) close(log_fd);
   std::unique_ptr<OrientdProcess> process(new OrientdProcess(pid, fds[0]));
 
   const absl::Time deadline = absl::Now() + timeout;

@@ -31,10 +31,11 @@ namespace orient::server_testing {
 class OrientdProcess {
  public:
   // Starts orientd with --listen=127.0.0.1:0 and `extra_flags` ("--max_batch=10"), and waits
-  // (up to `timeout`) until it listens and its health check says SERVING.
+  // (up to `timeout`) until it listens and its health check says SERVING. With
+  // `stderr_path`, the server's logs go to that file instead of the test's stderr.
   static absl::StatusOr<std::unique_ptr<OrientdProcess>> Start(
       const std::vector<std::string>& extra_flags = {},
-      absl::Duration timeout = absl::Seconds(20));
+      absl::Duration timeout = absl::Seconds(20), const std::string& stderr_path = "");
 
   ~OrientdProcess();
   OrientdProcess(const OrientdProcess&) = delete;
