@@ -108,6 +108,31 @@ TEST(Limits, DescriptorExhaustionEndsServingOrExitsWithStatus3) {
   }
 }
 
+// The same without the watch shows the fault it contains: gRPC 1.51.1 logs one "Failed
+// accept4" and never accepts again, while the process stays up. Skipped, not failed, on a
+// gRPC that keeps accepting (CVE-2023-4785 fixed): the watch is then merely a backstop.
+TEST(Limits, WithoutTheWatchADeadListenerGoesUnnoticed) {
+  const std::string log = absl::StrCat(::testing::TempDir(), "/orientd_nowatch_", getpid(), ".log");
+  absl::StatusOr<std::unique_ptr<OrientdProcess>> server = OrientdProcess::Start(
+      {"--open_files=64", "--listener_check_interval=0"}, absl::Seconds(20), log);
+  ASSERT_TRUE(server.ok()) << server.status();
+  std::vector<int> fds;
+  for (int i = 0; i < 200; ++i) {
+    const int fd = RawConnect((*server)->address());
+    if (fd >= 0) fds.push_back(fd);
+  }
+  absl::SleepFor(absl::Seconds(2));
+  for (int fd : fds) close(fd);
+  absl::SleepFor(absl::Seconds(1));
+  ASSERT_THAT(ReadFile(log), HasSubstr("Too many open files"));
+  absl::StatusOr<int> health = CheckHealth((*server)->NewChannel().get(), "", absl::Seconds(3));
+  if (health.ok()) GTEST_SKIP() << "this gRPC accepts again after EMFILE (CVE-2023-4785 fixed)";
+  // Still running, yet unreachable: what a supervisor would never see without the watch.
+  EXPECT_EQ((*server)->WaitForExit(absl::Milliseconds(100)).status().code(),
+            absl::StatusCode::kDeadlineExceeded);
+  EXPECT_EQ(health.status().code(), absl::StatusCode::kDeadlineExceeded) << health.status();
+}
+
 // A client that sends but never reads: gRPC's flow control stops its writes after a bounded
 // amount, and orientd's memory stays bounded (three response slots a stream, the HTTP/2
 // windows), however much the client tries to send.
