@@ -41,3 +41,8 @@ add_executable(server_lib_test server_lib_test.cc)
 target_link_libraries(server_lib_test PRIVATE
   orient_server_lib orient_server_testing GTest::gtest_main orient::warnings)
 gtest_discover_tests(server_lib_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS server)
+
+# server/limits.h, server/listener_watch.h and the registry's limit, without a running server.
+add_executable(limits_lib_test limits_lib_test.cc)
+target_link_libraries(limits_lib_test PRIVATE orient_server_lib GTest::gtest_main orient::warnings)
+gtest_discover_tests(limits_lib_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 LABELS server)

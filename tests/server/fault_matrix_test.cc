@@ -260,7 +260,7 @@ TEST_F(FaultMatrix, MissingSpecIsInvalidArgument) {
   v1::ConvertResponse response;
   grpc::Status status = Convert(request, &response);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_THAT(status.error_message(), HasSubstr("to"));
+  EXPECT_THAT(status.error_message(), HasSubstr("to: no spec"));
   StreamRun run = RunStream(stub_.get(), {StreamRequest(1, {1, 0, 0, 0}, "quat", "")});
   EXPECT_EQ(run.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(run.status.error_message(), HasSubstr("must set both from and to"));
@@ -428,6 +428,7 @@ TEST_F(FaultMatrix, CorruptedRequestInTransitIsDataLossInOurClient) {
   }
   ASSERT_FALSE(got.ok()) << "the stream ended OK although request 2 was never answered";
   EXPECT_EQ(got.status().code(), absl::StatusCode::kDataLoss) << got.status();
+  std::fprintf(stderr, "corrupted in transit: %s\n", got.status().ToString().c_str());
   EXPECT_THAT(std::string(got.status().message()), HasSubstr("2"));
   EXPECT_GE(proxy.corrupted(), 1);
   ExpectServing();
