@@ -642,6 +642,35 @@ TEST_F(FaultMatrix, IdleStreamIsEndedWithDeadlineExceeded) {
   ExpectServing();
 }
 
+// A client that stops reading leaves the server stuck in a write that cannot finish; the idle
+// limit cancels the call rather than wait for ever.
+TEST_F(FaultMatrix, IdleStreamStuckOnAClientThatDoesNotReadIsCancelled) {
+  Start({"--stream_idle_timeout=1s"});
+  const std::vector<double> q = RandomQuaternions(8192, 8);
+  grpc::ClientContext context;
+  SetDeadline(&context, absl::Seconds(30));  // the backstop: the server must act well before
+  std::unique_ptr<Stream> stream = stub_->ConvertStream(&context);
+  const absl::Time start = absl::Now();
+  int written = 0;
+  for (int i = 1; i < 10000; ++i) {
+    if (!stream->Write(StreamRequest(i, q, i == 1 ? "quat" : "", i == 1 ? "matrix" : ""))) break;
+    ++written;
+  }
+  // The write that blocked fails once the server cancels (after the 1 s limit).
+  EXPECT_LT(absl::Now() - start, absl::Seconds(20));
+  EXPECT_LT(written, 9999);
+  // The answers the server wrote before it gave up are still there to read, then the status.
+  v1::ConvertStreamResponse response;
+  int read = 0;
+  while (stream->Read(&response)) EXPECT_EQ(response.sequence(), static_cast<uint64_t>(++read));
+  grpc::Status status = stream->Finish();
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::CANCELLED) << status.error_message();
+  std::fprintf(stderr, "stuck writer: %d requests written, %d answers read, then %d %s\n",
+               written, read, static_cast<int>(status.error_code()),
+               status.error_message().c_str());
+  ExpectServing();
+}
+
 TEST_F(FaultMatrix, DeadlineShorterThanTheWorkIsDeadlineExceeded) {
   // 65,536 matrices to orthonormalize (an SVD each) with 1 ms to do it.
   std::vector<double> m;
