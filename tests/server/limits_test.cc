@@ -133,6 +133,29 @@ TEST(Limits, WithoutTheWatchADeadListenerGoesUnnoticed) {
   EXPECT_EQ(health.status().code(), absl::StatusCode::kDeadlineExceeded) << health.status();
 }
 
+// A connection that never starts HTTP/2 holds a descriptor only until the handshake timeout.
+TEST(Limits, SilentConnectionIsClosedAfterTheHandshakeTimeout) {
+  absl::StatusOr<std::unique_ptr<OrientdProcess>> server =
+      OrientdProcess::Start({"--handshake_timeout=1s"});
+  ASSERT_TRUE(server.ok()) << server.status();
+  const int fd = RawConnect((*server)->address());
+  ASSERT_GE(fd, 0);
+  timeval wait = {10, 0};  // the test's bound: well past the 1 s
+  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &wait, sizeof(wait));
+  const absl::Time start = absl::Now();
+  char buf[256];
+  ssize_t n;
+  do {
+    n = recv(fd, buf, sizeof(buf), 0);  // the server's SETTINGS may come first; then EOF
+  } while (n > 0);
+  const absl::Duration took = absl::Now() - start;
+  close(fd);
+  EXPECT_EQ(n, 0) << "the connection was not closed within 10 s";
+  EXPECT_GE(took, absl::Milliseconds(900));
+  std::fprintf(stderr, "silent connection closed after %s\n", absl::FormatDuration(took).c_str());
+  EXPECT_TRUE(CheckHealth((*server)->NewChannel().get(), "").ok());
+}
+
 // A client that sends but never reads: gRPC's flow control stops its writes after a bounded
 // amount, and orientd's memory stays bounded (three response slots a stream, the HTTP/2
 // windows), however much the client tries to send.
