@@ -6,11 +6,14 @@ find_package(gRPC CONFIG REQUIRED)
 add_library(orient_server_lib
   convert_stream_reactor.cc
   describe.cc
+  flag_file.cc
   log.cc
   orient_service.cc
   proto_convert.cc
+  security.cc
   status_mapping.cc
   stream_registry.cc
+  token_auth.cc
   work_queue.cc
 )
 add_library(orient::server ALIAS orient_server_lib)

@@ -31,6 +31,7 @@
 #include "absl/time/time.h"
 #include "server/log.h"
 #include "server/orient_service.h"
+#include "server/security.h"
 #include "server/service_options.h"
 
 ABSL_FLAG(std::string, listen, "127.0.0.1:50051",
@@ -44,6 +45,17 @@ ABSL_FLAG(int, worker_threads, 0, "Threads converting batches; 0 means one per C
 ABSL_FLAG(absl::Duration, shutdown_grace, absl::Seconds(10),
           "On SIGINT/SIGTERM, how long open streams are still served before they are ended "
           "with UNAVAILABLE.");
+// Security (server/security.h, docs/reliability.md "Security").
+ABSL_FLAG(std::string, tls_cert, "",
+          "PEM certificate chain: serve TLS only (with --tls_key). Empty: plaintext, which "
+          "logs a warning unless --listen is loopback.");
+ABSL_FLAG(std::string, tls_key, "", "PEM private key of --tls_cert.");
+ABSL_FLAG(std::string, tls_client_ca, "",
+          "PEM CA certificate(s): mutual TLS; every client must present a certificate signed "
+          "by one of them (needs --tls_cert).");
+ABSL_FLAG(std::string, auth_token_file, "",
+          "File of accepted bearer tokens, one a line ('#' comments): orient.v1 calls without "
+          "'authorization: Bearer TOKEN' get UNAUTHENTICATED; health needs none.");
 
 namespace {
 
@@ -90,6 +102,17 @@ int main(int argc, char** argv) {
                  workers);
     return 2;
   }
+  orient::server::SecurityFlags security_flags;
+  security_flags.tls_cert = absl::GetFlag(FLAGS_tls_cert);
+  security_flags.tls_key = absl::GetFlag(FLAGS_tls_key);
+  security_flags.tls_client_ca = absl::GetFlag(FLAGS_tls_client_ca);
+  security_flags.auth_token_file = absl::GetFlag(FLAGS_auth_token_file);
+  absl::StatusOr<orient::server::ServerSecurity> security =
+      orient::server::LoadServerSecurity(security_flags);
+  if (!security.ok()) {
+    std::fprintf(stderr, "orientd: %s\n", std::string(security.status().message()).c_str());
+    return 2;
+  }
   if (workers == 0) workers = std::max(1u, std::thread::hardware_concurrency());
   if (grace < absl::ZeroDuration()) {
     std::fprintf(stderr, "orientd: --shutdown_grace must not be negative\n");
@@ -104,18 +127,21 @@ int main(int argc, char** argv) {
   }
 
   orient::server::OrientService service(options, workers);
+  service.RequireTokens(security->tokens);
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   int port = 0;
   grpc::ServerBuilder builder;
-  builder.AddListeningPort(listen, grpc::InsecureServerCredentials(), &port)
+  builder.AddListeningPort(listen, security->credentials, &port)
       .SetMaxReceiveMessageSize(static_cast<int>(options.max_message_bytes))
       .SetMaxSendMessageSize(static_cast<int>(options.max_message_bytes))
       .RegisterService(&service);
   std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
   if (server == nullptr || port == 0) {
-    std::fprintf(stderr, "orientd: cannot listen on %s\n", listen.c_str());
+    std::fprintf(stderr, "orientd: cannot listen on %s%s\n", listen.c_str(),
+                 security->tls ? " (or gRPC refused --tls_cert/--tls_key: see its log above)"
+                               : "");
     return 1;
   }
   grpc::HealthCheckServiceInterface* health = server->GetHealthCheckService();
@@ -129,6 +155,7 @@ int main(int argc, char** argv) {
                       "shutdown_grace=%s)",
                       address, options.max_batch, options.max_message_bytes, workers,
                       absl::FormatDuration(grace));
+  orient::server::LogSecurity(address, security_flags, *security);
 
   int sig = 0;
   sigwait(&signals, &sig);

@@ -22,6 +22,14 @@ absl::Status ConvertOnce(const v1::ConvertRequest& request, const ServiceOptions
   return absl::OkStatus();
 }
 
+// A ConvertStream refused before its first read: finishes at once with `status`.
+class RejectedStream final
+    : public grpc::ServerBidiReactor<v1::ConvertStreamRequest, v1::ConvertStreamResponse> {
+ public:
+  explicit RejectedStream(const grpc::Status& status) { Finish(status); }
+  void OnDone() override { delete this; }
+};
+
 }  // namespace
 
 OrientService::OrientService(const ServiceOptions& options, int worker_threads)
@@ -29,10 +37,19 @@ OrientService::OrientService(const ServiceOptions& options, int worker_threads)
       describe_(BuildDescribeResponse(options)),
       workers_(worker_threads) {}
 
+absl::Status OrientService::Authenticate(grpc::CallbackServerContext* context) const {
+  if (tokens_ == nullptr) return absl::OkStatus();
+  return tokens_->Check(context->client_metadata());
+}
+
 grpc::ServerUnaryReactor* OrientService::Convert(grpc::CallbackServerContext* context,
                                                  const v1::ConvertRequest* request,
                                                  v1::ConvertResponse* response) {
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  if (absl::Status auth = Authenticate(context); !auth.ok()) {
+    reactor->Finish(ToGrpcStatus(auth));
+    return reactor;
+  }
   // request, response and reactor live until Finish; the conversion runs off gRPC's threads.
   workers_.Post([this, request, response, reactor] {
     reactor->Finish(ToGrpcStatus(ConvertOnce(*request, options_, response)));
@@ -42,6 +59,9 @@ grpc::ServerUnaryReactor* OrientService::Convert(grpc::CallbackServerContext* co
 
 grpc::ServerBidiReactor<v1::ConvertStreamRequest, v1::ConvertStreamResponse>*
 OrientService::ConvertStream(grpc::CallbackServerContext* context) {
+  if (absl::Status auth = Authenticate(context); !auth.ok()) {
+    return new RejectedStream(ToGrpcStatus(auth));  // deletes itself in OnDone
+  }
   // Deletes itself in OnDone.
   return new ConvertStreamReactor(context, options_, &workers_, &streams_);
 }
@@ -49,8 +69,12 @@ OrientService::ConvertStream(grpc::CallbackServerContext* context) {
 grpc::ServerUnaryReactor* OrientService::Describe(grpc::CallbackServerContext* context,
                                                   const v1::DescribeRequest* /*request*/,
                                                   v1::DescribeResponse* response) {
-  *response = describe_;
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  if (absl::Status auth = Authenticate(context); !auth.ok()) {
+    reactor->Finish(ToGrpcStatus(auth));
+    return reactor;
+  }
+  *response = describe_;
   reactor->Finish(grpc::Status::OK);
   return reactor;
 }

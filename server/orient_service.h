@@ -9,10 +9,17 @@
 // core batch API, on the WorkQueue, and finishes with ToGrpcStatus. The stream is
 // ConvertStreamReactor. The service must outlive the grpc::Server it is registered with
 // (destroy it after Server::Wait returns).
+//
+// With RequireTokens, every call (Convert, ConvertStream, Describe) first checks its bearer
+// token and fails with UNAUTHENTICATED, converting nothing, when it is missing or wrong. Other
+// services on the same server (health, reflection) are not affected.
 #ifndef ORIENT_SERVER_ORIENT_SERVICE_H_
 #define ORIENT_SERVER_ORIENT_SERVICE_H_
 
 #include <grpcpp/grpcpp.h>
+
+#include <memory>
+#include <utility>
 
 #include "absl/status/status.h"
 #include "absl/strings/string_view.h"
@@ -20,6 +27,7 @@
 #include "orient/v1/orient_service.grpc.pb.h"
 #include "server/service_options.h"
 #include "server/stream_registry.h"
+#include "server/token_auth.h"
 #include "server/work_queue.h"
 
 namespace orient::server {
@@ -46,9 +54,17 @@ class OrientService final : public v1::OrientService::CallbackService {
   }
   int open_streams() { return streams_.size(); }
 
+  // Requires one of `tokens` on every call from now on (null: none required). Call before the
+  // server starts: the handlers read it without a lock.
+  void RequireTokens(std::shared_ptr<const TokenAuth> tokens) { tokens_ = std::move(tokens); }
+
  private:
+  // OK when no token is required or the call carries an accepted one.
+  absl::Status Authenticate(grpc::CallbackServerContext* context) const;
+
   const ServiceOptions options_;
   const v1::DescribeResponse describe_;  // built once
+  std::shared_ptr<const TokenAuth> tokens_;  // set before serving; null: no token needed
   // Declared last, destroyed first: the queue's destructor runs the tasks still queued, which
   // may touch the registry.
   StreamRegistry streams_;

@@ -17,10 +17,29 @@ namespace {
 
 using ServingStatus = grpc::health::v1::HealthCheckResponse::ServingStatus;
 
-// Sets `context`'s deadline `timeout` from now (none when infinite).
-void SetDeadline(grpc::ClientContext* context, absl::Duration timeout) {
-  if (timeout == absl::InfiniteDuration()) return;
-  context->set_deadline(absl::ToChronoTime(absl::Now() + timeout));
+// True if `token` can follow "Bearer " in a header value: printable ASCII, no spaces.
+bool IsValidToken(absl::string_view token) {
+  for (char c : token) {
+    if (c <= 0x20 || c >= 0x7f) return false;
+  }
+  return !token.empty();
+}
+
+absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> Credentials(
+    const ClientOptions& options, grpc::ChannelArguments* args) {
+  if (!options.tls.has_value()) return grpc::InsecureChannelCredentials();
+  const TlsOptions& tls = *options.tls;
+  if (tls.cert_chain_pem.empty() != tls.private_key_pem.empty()) {
+    return absl::InvalidArgumentError(
+        "a client certificate needs its private key and the reverse (--tls_cert with "
+        "--tls_key)");
+  }
+  grpc::SslCredentialsOptions ssl;
+  ssl.pem_root_certs = tls.root_certs_pem;
+  ssl.pem_cert_chain = tls.cert_chain_pem;
+  ssl.pem_private_key = tls.private_key_pem;
+  if (!tls.server_name.empty()) args->SetSslTargetNameOverride(tls.server_name);
+  return grpc::SslCredentials(ssl);
 }
 
 int ClampToInt(int64_t v) {
@@ -40,11 +59,17 @@ absl::StatusOr<OrientClient> OrientClient::Create(absl::string_view target,
   if (target.empty()) {
     return absl::InvalidArgumentError("server address is empty: expected HOST:PORT");
   }
+  if (!options.token.empty() && !IsValidToken(options.token)) {
+    return absl::InvalidArgumentError(
+        "the token must be printable ASCII without spaces or line breaks");
+  }
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(ClampToInt(options.max_message_bytes));
   args.SetMaxSendMessageSize(ClampToInt(options.max_message_bytes));
-  auto channel =
-      grpc::CreateCustomChannel(std::string(target), grpc::InsecureChannelCredentials(), args);
+  absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> credentials =
+      Credentials(options, &args);
+  if (!credentials.ok()) return credentials.status();
+  auto channel = grpc::CreateCustomChannel(std::string(target), *credentials, args);
   return OrientClient(std::move(channel), options);
 }
 
@@ -53,9 +78,18 @@ OrientClient OrientClient::FromChannel(std::shared_ptr<grpc::Channel> channel,
   return OrientClient(std::move(channel), options);
 }
 
+void OrientClient::Prepare(grpc::ClientContext* context, absl::Duration timeout) const {
+  if (timeout != absl::InfiniteDuration()) {
+    context->set_deadline(absl::ToChronoTime(absl::Now() + timeout));
+  }
+  // Per call rather than as call credentials, which gRPC sends only over TLS: a token over
+  // plaintext loopback is a supported set-up.
+  if (!options_.token.empty()) context->AddMetadata("authorization", "Bearer " + options_.token);
+}
+
 absl::StatusOr<v1::ConvertResponse> OrientClient::Convert(const v1::ConvertRequest& request) const {
   grpc::ClientContext context;
-  SetDeadline(&context, options_.timeout);
+  Prepare(&context, options_.timeout);
   v1::ConvertResponse response;
   absl::Status status = FromGrpcStatus(stub_->Convert(&context, request, &response));
   if (!status.ok()) return status;
@@ -74,7 +108,7 @@ absl::StatusOr<v1::ConvertResponse> OrientClient::Convert(absl::string_view from
 
 absl::StatusOr<v1::DescribeResponse> OrientClient::Describe() const {
   grpc::ClientContext context;
-  SetDeadline(&context, options_.timeout);
+  Prepare(&context, options_.timeout);
   v1::DescribeResponse response;
   absl::Status status = FromGrpcStatus(stub_->Describe(&context, v1::DescribeRequest(), &response));
   if (!status.ok()) return status;
@@ -83,7 +117,7 @@ absl::StatusOr<v1::DescribeResponse> OrientClient::Describe() const {
 
 absl::StatusOr<ServingStatus> OrientClient::Health(absl::string_view service) const {
   grpc::ClientContext context;
-  SetDeadline(&context, options_.timeout);
+  Prepare(&context, options_.timeout);
   grpc::health::v1::HealthCheckRequest request;
   request.set_service(std::string(service));
   grpc::health::v1::HealthCheckResponse response;
@@ -94,7 +128,7 @@ absl::StatusOr<ServingStatus> OrientClient::Health(absl::string_view service) co
 
 std::unique_ptr<ConvertStream> OrientClient::OpenStream() const {
   auto context = std::make_unique<grpc::ClientContext>();
-  SetDeadline(context.get(), options_.stream_timeout);
+  Prepare(context.get(), options_.stream_timeout);
   return ConvertStream::Open(stub_, std::move(context));
 }
 

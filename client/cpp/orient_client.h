@@ -20,6 +20,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "absl/status/statusor.h"
@@ -32,6 +33,20 @@
 
 namespace orient::client {
 
+// TLS for the channel: PEM contents, not paths (the CLI reads the files).
+struct TlsOptions {
+  // The CA certificate(s) that the server's certificate must chain to; empty: gRPC's default
+  // roots (GRPC_DEFAULT_SSL_ROOTS_FILE_PATH, else its bundled set).
+  std::string root_certs_pem;
+  // The client's certificate chain and private key, for servers that require mutual TLS; both
+  // or neither.
+  std::string cert_chain_pem;
+  std::string private_key_pem;
+  // The name checked against the server certificate instead of the target's host (e.g. the
+  // certificate's DNS name when the target is an IP address); empty: the target's host.
+  std::string server_name;
+};
+
 struct ClientOptions {
   // The deadline of each unary call (Convert, Describe, Health), from the moment it starts.
   absl::Duration timeout = absl::Seconds(10);
@@ -40,13 +55,21 @@ struct ClientOptions {
   absl::Duration stream_timeout = absl::InfiniteDuration();
   // The largest message sent or received, in bytes (orientd's default is 16 MiB).
   int64_t max_message_bytes = 16 << 20;
+  // Set: the channel is TLS (a plaintext server then fails every call with kUnavailable).
+  std::optional<TlsOptions> tls;
+  // Non-empty: every call carries "authorization: Bearer TOKEN" (orientd --auth_token_file).
+  // Over plaintext the token is readable on the way: use TLS off loopback.
+  std::string token;
 };
 
 class OrientClient {
  public:
   // Returns a client for `target` ("127.0.0.1:50051", "dns:///host:50051", "unix:/path"),
-  // over an insecure channel. Does not connect yet: a server that is down shows as
-  // kUnavailable on the first call. Errors: kInvalidArgument for an empty target.
+  // over TLS when options.tls is set, else plaintext. Does not connect yet: a server that is
+  // down, or a TLS handshake that fails (untrusted server certificate, a client certificate
+  // refused), shows as kUnavailable on the first call. Errors: kInvalidArgument for an empty
+  // target, a client certificate without its key or the reverse, or a token that cannot be a
+  // header value.
   static absl::StatusOr<OrientClient> Create(absl::string_view target,
                                              const ClientOptions& options = {});
 
@@ -77,6 +100,9 @@ class OrientClient {
 
  private:
   OrientClient(std::shared_ptr<grpc::Channel> channel, const ClientOptions& options);
+
+  // Sets the call's deadline `timeout` from now (none when infinite) and its token.
+  void Prepare(grpc::ClientContext* context, absl::Duration timeout) const;
 
   std::shared_ptr<grpc::Channel> channel_;
   std::shared_ptr<v1::OrientService::Stub> stub_;
