@@ -29,6 +29,8 @@ TEST_PACKAGES=(
   python3 python3-grpcio python3-protobuf python3-numpy python3-pytest
   # the Python game-stream sample's plot
   python3-matplotlib
+  # the security tests make throwaway certificates (tests/security/make_test_certs.sh)
+  openssl
   # tests/deploy reads the compose and Kubernetes YAML
   python3-yaml
 )

@@ -11,13 +11,16 @@
 #include <algorithm>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/reflection.h"
 #include "absl/flags/usage.h"
+#include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
@@ -69,6 +72,16 @@ ABSL_FLAG(std::string, progress, "auto",
           "a progress line on stderr for long inputs: auto (when stderr is a terminal), "
           "always, never");
 ABSL_FLAG(bool, json, false, "print the answer as JSON instead of text");
+ABSL_FLAG(std::string, tls_ca, "",
+          "PEM CA certificate(s) the server's certificate must chain to: connect over TLS");
+ABSL_FLAG(std::string, tls_cert, "",
+          "PEM client certificate, for a server with mutual TLS (with --tls_key; implies TLS)");
+ABSL_FLAG(std::string, tls_key, "", "PEM private key of --tls_cert");
+ABSL_FLAG(std::string, tls_server_name, "",
+          "the name to check the server's certificate against, instead of --server's host");
+ABSL_FLAG(std::string, token_file, "",
+          "a file holding the bearer token to send (one line; '#' comments ignored), for a "
+          "server with --auth_token_file");
 ABSL_FLAG(std::string, service, "",
           "the service to check: empty for the whole server, or orient.v1.OrientService");
 
@@ -82,6 +95,9 @@ struct Subcommand {
   std::vector<absl::string_view> flags;
   absl::string_view examples;
 };
+
+// The connection's security flags, which every subcommand takes.
+#define TLS_AND_TOKEN_FLAGS "tls_ca", "tls_cert", "tls_key", "tls_server_name", "token_file"
 
 const std::vector<Subcommand>& Subcommands() {
   static const auto* const kSubcommands = new std::vector<Subcommand>{
@@ -100,7 +116,7 @@ const std::vector<Subcommand>& Subcommands() {
        "stream's summary (samples in/out, errors by kind, gimbal-locked, gaps) ends stderr.",
        {"server", "from", "to", "input", "output", "time_column", "time_unit", "continuous",
         "resample_hz", "max_gap", "header", "on_error", "batch_size", "stream_timeout",
-        "source_id", "progress"},
+        "source_id", "progress", TLS_AND_TOKEN_FLAGS},
        "  # PX4 attitude (NED/FRD, w x y z) to ROS roll/pitch/yaw in degrees:\n"
        "  orient convert --from=quat@ned --to=rpy:deg@ros --time_column < attitude.csv\n"
        "  # Unity quaternions (x y z w) to ROS quaternions, skipping bad rows:\n"
@@ -114,18 +130,19 @@ const std::vector<Subcommand>& Subcommands() {
       {"describe",
        "list the representations, options, frames and limits the server supports",
        "orient describe [--json] [--server=ADDR]",
-       {"server", "timeout", "json"},
+       {"server", "timeout", "json", TLS_AND_TOKEN_FLAGS},
        "  orient describe\n"
        "  orient describe --json --server=orient.internal:50051"},
       {"health",
        "check that the server is serving (exit 0 if SERVING)",
        "orient health [--service=NAME] [--server=ADDR]",
-       {"server", "timeout", "service"},
+       {"server", "timeout", "service", TLS_AND_TOKEN_FLAGS},
        "  orient health\n"
        "  orient health --service=orient.v1.OrientService --timeout=2s"},
   };
   return *kSubcommands;
 }
+#undef TLS_AND_TOKEN_FLAGS
 
 const Subcommand* FindSubcommand(absl::string_view name) {
   for (const Subcommand& s : Subcommands()) {
@@ -198,10 +215,73 @@ bool CheckFlagsApply(const Subcommand& c, int argc, char** argv) {
   return true;
 }
 
+// The whole of the file named by --`flag`; errors name the flag.
+absl::StatusOr<std::string> ReadFlagFile(absl::string_view flag, const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string data;
+  if (in) data.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  if (!in && !in.eof()) {
+    return absl::InvalidArgumentError(absl::StrCat("--", flag, "=", path, ": cannot read"));
+  }
+  if (data.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat("--", flag, "=", path, ": the file is empty"));
+  }
+  return data;
+}
+
+// The one token in --token_file: its only line that is neither blank nor a '#' comment.
+absl::StatusOr<std::string> ReadToken(const std::string& path) {
+  absl::StatusOr<std::string> text = ReadFlagFile("token_file", path);
+  if (!text.ok()) return text.status();
+  std::vector<std::string> tokens;
+  for (absl::string_view line : absl::StrSplit(*text, '\n')) {
+    line = absl::StripAsciiWhitespace(line);
+    if (!line.empty() && line.front() != '#') tokens.emplace_back(line);
+  }
+  if (tokens.size() != 1) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--token_file=", path, ": holds ", tokens.size(),
+        " tokens; the client sends exactly one (one line; blank lines and '#' comments are "
+        "ignored)"));
+  }
+  return tokens[0];
+}
+
 absl::StatusOr<client::OrientClient> MakeClient() {
   client::ClientOptions options;
   options.timeout = absl::GetFlag(FLAGS_timeout);
   options.stream_timeout = absl::GetFlag(FLAGS_stream_timeout);
+  const std::string ca = absl::GetFlag(FLAGS_tls_ca);
+  const std::string cert = absl::GetFlag(FLAGS_tls_cert);
+  const std::string key = absl::GetFlag(FLAGS_tls_key);
+  const std::string server_name = absl::GetFlag(FLAGS_tls_server_name);
+  if (cert.empty() != key.empty()) {
+    return absl::InvalidArgumentError(cert.empty() ? "--tls_key needs --tls_cert"
+                                                   : "--tls_cert needs --tls_key");
+  }
+  if (!ca.empty() || !cert.empty()) {
+    client::TlsOptions tls;
+    tls.server_name = server_name;
+    const std::pair<const char*, std::pair<const std::string*, std::string*>> files[] = {
+        {"tls_ca", {&ca, &tls.root_certs_pem}},
+        {"tls_cert", {&cert, &tls.cert_chain_pem}},
+        {"tls_key", {&key, &tls.private_key_pem}}};
+    for (const auto& [flag, paths] : files) {
+      if (paths.first->empty()) continue;
+      absl::StatusOr<std::string> pem = ReadFlagFile(flag, *paths.first);
+      if (!pem.ok()) return pem.status();
+      *paths.second = *std::move(pem);
+    }
+    options.tls = std::move(tls);
+  } else if (!server_name.empty()) {
+    return absl::InvalidArgumentError("--tls_server_name needs TLS (--tls_ca or --tls_cert)");
+  }
+  const std::string token_file = absl::GetFlag(FLAGS_token_file);
+  if (!token_file.empty()) {
+    absl::StatusOr<std::string> token = ReadToken(token_file);
+    if (!token.ok()) return token.status();
+    options.token = *std::move(token);
+  }
   return client::OrientClient::Create(absl::GetFlag(FLAGS_server), options);
 }
 

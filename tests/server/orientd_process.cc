@@ -131,7 +131,8 @@ std::string StringField(int number, const std::string& value) {
 }  // namespace
 
 absl::StatusOr<std::unique_ptr<OrientdProcess>> OrientdProcess::Start(
-    const std::vector<std::string>& extra_flags, absl::Duration timeout) {
+    const std::vector<std::string>& extra_flags, absl::Duration timeout,
+    std::shared_ptr<grpc::ChannelCredentials> credentials) {
   // Everything the child needs is built before fork: after it, only exec-safe calls.
   std::vector<std::string> args = {ORIENTD_PATH, "--listen=127.0.0.1:0"};
   args.insert(args.end(), extra_flags.begin(), extra_flags.end());
@@ -158,6 +159,7 @@ absl::StatusOr<std::unique_ptr<OrientdProcess>> OrientdProcess::Start(
   }
   close(fds[1]);
   std::unique_ptr<OrientdProcess> process(new OrientdProcess(pid, fds[0]));
+  process->credentials_ = std::move(credentials);
 
   const absl::Time deadline = absl::Now() + timeout;
   absl::StatusOr<std::string> line = ReadLine(process->stdout_fd_, deadline);
@@ -192,12 +194,17 @@ OrientdProcess::~OrientdProcess() {
 }
 
 std::shared_ptr<grpc::Channel> OrientdProcess::NewChannel() const {
+  return NewChannel(credentials_ != nullptr ? credentials_ : grpc::InsecureChannelCredentials());
+}
+
+std::shared_ptr<grpc::Channel> OrientdProcess::NewChannel(
+    std::shared_ptr<grpc::ChannelCredentials> credentials) const {
   grpc::ChannelArguments args;
   // A distinct channel really opens its own connection (no subchannel sharing).
   args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
   args.SetMaxReceiveMessageSize(64 << 20);
   args.SetMaxSendMessageSize(64 << 20);
-  return grpc::CreateCustomChannel(address_, grpc::InsecureChannelCredentials(), args);
+  return grpc::CreateCustomChannel(address_, std::move(credentials), args);
 }
 
 void OrientdProcess::Signal(int signal) const { kill(pid_, signal); }

@@ -31,10 +31,12 @@ namespace orient::server_testing {
 class OrientdProcess {
  public:
   // Starts orientd with --listen=127.0.0.1:0 and `extra_flags` ("--max_batch=10"), and waits
-  // (up to `timeout`) until it listens and its health check says SERVING.
+  // (up to `timeout`) until it listens and its health check says SERVING. `credentials` (for
+  // a server started with --tls_cert) are those of NewChannel(); null: plaintext.
   static absl::StatusOr<std::unique_ptr<OrientdProcess>> Start(
       const std::vector<std::string>& extra_flags = {},
-      absl::Duration timeout = absl::Seconds(20));
+      absl::Duration timeout = absl::Seconds(20),
+      std::shared_ptr<grpc::ChannelCredentials> credentials = nullptr);
 
   ~OrientdProcess();
   OrientdProcess(const OrientdProcess&) = delete;
@@ -44,8 +46,11 @@ class OrientdProcess {
   const std::string& address() const { return address_; }
   pid_t pid() const { return pid_; }
 
-  // A new insecure channel to the server (each call: a new connection).
+  // A new channel to the server (each call: a new connection), with the credentials given to
+  // Start (plaintext by default), or with `credentials`.
   std::shared_ptr<grpc::Channel> NewChannel() const;
+  std::shared_ptr<grpc::Channel> NewChannel(
+      std::shared_ptr<grpc::ChannelCredentials> credentials) const;
 
   // Sends `signal` to the server.
   void Signal(int signal) const;
@@ -64,6 +69,7 @@ class OrientdProcess {
   int stdout_fd_;
   bool exited_ = false;
   std::string address_;
+  std::shared_ptr<grpc::ChannelCredentials> credentials_;
 };
 
 // The health status of `service` ("" for the server as a whole) by grpc.health.v1.Health/Check:
