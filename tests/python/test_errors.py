@@ -17,6 +17,7 @@ from orient import errors
         (grpc.StatusCode.NOT_FOUND, orient.NotFoundError, LookupError),
         (grpc.StatusCode.DEADLINE_EXCEEDED, orient.DeadlineExceededError, TimeoutError),
         (grpc.StatusCode.UNAVAILABLE, orient.UnavailableError, ConnectionError),
+        (grpc.StatusCode.UNAUTHENTICATED, orient.UnauthenticatedError, PermissionError),
         (grpc.StatusCode.RESOURCE_EXHAUSTED, orient.ResourceExhaustedError, orient.OrientError),
         (grpc.StatusCode.CANCELLED, orient.CancelledError, orient.OrientError),
         (grpc.StatusCode.DATA_LOSS, orient.DataLossError, orient.OrientError),
@@ -33,7 +34,7 @@ def test_each_code_has_its_class(code, cls, builtin) -> None:
 
 def test_other_codes_are_plain_orient_errors() -> None:
     for code in (grpc.StatusCode.UNKNOWN, grpc.StatusCode.PERMISSION_DENIED,
-                 grpc.StatusCode.UNAUTHENTICATED, grpc.StatusCode.UNIMPLEMENTED):
+                 grpc.StatusCode.UNIMPLEMENTED):
         e = errors.error_for(code, "x")
         assert type(e) is orient.OrientError and e.code is code
 

@@ -24,6 +24,7 @@ from orient.errors import (
     NotFoundError,
     OrientError,
     ResourceExhaustedError,
+    UnauthenticatedError,
     UnavailableError,
 )
 from orient.results import Batch, ConversionInfo, Gap, SampleError, StreamResult, StreamSummary
@@ -44,6 +45,7 @@ __all__ = [
     "NotFoundError",
     "DeadlineExceededError",
     "UnavailableError",
+    "UnauthenticatedError",
     "ResourceExhaustedError",
     "CancelledError",
     "DataLossError",

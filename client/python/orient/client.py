@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import collections
 import functools
+import os
 import pathlib
 import threading
 from typing import Any, Deque, Iterable, Iterator, List, Optional, Tuple, Type, Union
@@ -41,14 +42,30 @@ __all__ = ["Client"]
 
 _HEALTH_CHECK = "/grpc.health.v1.Health/Check"
 
+#: A PEM file: its path (str or os.PathLike), or its contents as bytes.
+PemSource = Union[str, "os.PathLike[str]", bytes]
+
 
 class Client:
     """A connection to one orientd server.
 
-    ``target`` is ``"HOST:PORT"`` (or any gRPC target, e.g. ``"dns:///orient:50051"``), reached
-    over an insecure channel. ``timeout`` is the deadline in seconds of each unary call
-    (:meth:`convert` chunk, :meth:`describe`, :meth:`health`); None means no deadline.
-    :meth:`convert` sends at most ``batch_size`` samples per call.
+    ``target`` is ``"HOST:PORT"`` (or any gRPC target, e.g. ``"dns:///orient:50051"``).
+    ``timeout`` is the deadline in seconds of each unary call (:meth:`convert` chunk,
+    :meth:`describe`, :meth:`health`); None means no deadline. :meth:`convert` sends at most
+    ``batch_size`` samples per call.
+
+    Security (orientd ``--tls_cert``, ``--tls_client_ca``, ``--auth_token_file``):
+
+    - ``tls_ca``: the CA certificate(s) the server's certificate must chain to, as a path or
+      as PEM bytes; the channel is then TLS. ``tls_cert`` and ``tls_key`` (both or neither):
+      the client's certificate and key, for a server with mutual TLS (they imply TLS; without
+      ``tls_ca`` the server is checked against gRPC's default roots). ``tls_server_name``: the
+      name to check the server's certificate against instead of the target's host. Without
+      any of them the channel is plaintext. A failed handshake (untrusted server, a client
+      certificate refused, a plaintext server) raises :class:`UnavailableError` on the call.
+    - ``token``: sent on every call as ``authorization: Bearer TOKEN``; a missing or wrong one
+      raises :class:`UnauthenticatedError`. Over plaintext it is readable on the way: use TLS
+      off loopback.
 
     The client is a context manager; :meth:`close` closes the channel. It is safe to use from
     several threads.
@@ -61,19 +78,46 @@ class Client:
         timeout: Optional[float] = None,
         batch_size: int = 4096,
         max_message_bytes: int = 16 << 20,
+        tls_ca: Optional[PemSource] = None,
+        tls_cert: Optional[PemSource] = None,
+        tls_key: Optional[PemSource] = None,
+        tls_server_name: Optional[str] = None,
+        token: Optional[str] = None,
     ) -> None:
         if batch_size < 1:
             raise invalid_argument(f"batch_size={batch_size} must be at least 1")
+        if (tls_cert is None) != (tls_key is None):
+            raise invalid_argument(
+                "tls_cert and tls_key go together (a client certificate and its private key)"
+            )
+        tls = tls_ca is not None or tls_cert is not None
+        if tls_server_name and not tls:
+            raise invalid_argument("tls_server_name needs TLS (tls_ca or tls_cert)")
+        self._metadata: Tuple[Tuple[str, str], ...] = ()
+        if token is not None:
+            if not token or any(not ("!" <= c <= "~") for c in token):
+                raise invalid_argument(
+                    "token must be non-empty printable ASCII without spaces or line breaks"
+                )
+            self._metadata = (("authorization", f"Bearer {token}"),)
         self._target = target
         self._timeout = timeout
         self._batch_size = batch_size
-        self._channel = grpc.insecure_channel(
-            target,
-            options=[
-                ("grpc.max_send_message_length", max_message_bytes),
-                ("grpc.max_receive_message_length", max_message_bytes),
-            ],
-        )
+        options: List[Tuple[str, Any]] = [
+            ("grpc.max_send_message_length", max_message_bytes),
+            ("grpc.max_receive_message_length", max_message_bytes),
+        ]
+        if tls:
+            credentials = grpc.ssl_channel_credentials(
+                root_certificates=_pem(tls_ca, "tls_ca"),
+                private_key=_pem(tls_key, "tls_key"),
+                certificate_chain=_pem(tls_cert, "tls_cert"),
+            )
+            if tls_server_name:
+                options.append(("grpc.ssl_target_name_override", tls_server_name))
+            self._channel = grpc.secure_channel(target, credentials, options=options)
+        else:
+            self._channel = grpc.insecure_channel(target, options=options)
         self._stub = orient_service_pb2_grpc.OrientServiceStub(self._channel)
         self._closed = False
 
@@ -273,7 +317,7 @@ class Client:
             except Exception as e:  # reported to the caller once the answers so far are in
                 failure.append(e)
 
-        call = self._stub.ConvertStream(requests(), timeout=timeout)
+        call = self._stub.ConvertStream(requests(), timeout=timeout, metadata=self._metadata)
         finished = False
         try:
             info = None
@@ -353,9 +397,22 @@ class Client:
     def _unary(self, method: Any, request: Any) -> Any:
         self._check_open()
         try:
-            return method(request, timeout=self._timeout)
+            return method(request, timeout=self._timeout, metadata=self._metadata)
         except grpc.RpcError as e:
             raise from_rpc_error(e) from None
+
+
+def _pem(source: Optional[PemSource], name: str) -> Optional[bytes]:
+    """The PEM bytes of ``source`` (bytes as given, else read from the path), or None."""
+    if source is None or isinstance(source, bytes):
+        return source
+    try:
+        data = pathlib.Path(source).read_bytes()
+    except OSError as e:
+        raise invalid_argument(f"{name}={os.fspath(source)!r}: cannot read: {e.strerror}") from None
+    if not data:
+        raise invalid_argument(f"{name}={os.fspath(source)!r}: the file is empty")
+    return data
 
 
 def _rpc_errors_raised(call: Any) -> Iterator[Any]:

@@ -27,6 +27,7 @@ __all__ = [
     "NotFoundError",
     "DeadlineExceededError",
     "UnavailableError",
+    "UnauthenticatedError",
     "ResourceExhaustedError",
     "CancelledError",
     "DataLossError",
@@ -84,6 +85,11 @@ class UnavailableError(OrientError, ConnectionError):
     """No server answered at the target, or the server is shutting down. Retry elsewhere."""
 
 
+class UnauthenticatedError(OrientError, PermissionError):
+    """The server requires a bearer token (orientd ``--auth_token_file``) and the call carried
+    none, or one it does not accept: pass ``token=`` to :class:`orient.Client`."""
+
+
 class ResourceExhaustedError(OrientError):
     """A message was larger than the server's or the client's limit (``max_message_bytes``)."""
 
@@ -108,6 +114,7 @@ _BY_CODE: Dict[grpc.StatusCode, Type[OrientError]] = {
     grpc.StatusCode.NOT_FOUND: NotFoundError,
     grpc.StatusCode.DEADLINE_EXCEEDED: DeadlineExceededError,
     grpc.StatusCode.UNAVAILABLE: UnavailableError,
+    grpc.StatusCode.UNAUTHENTICATED: UnauthenticatedError,
     grpc.StatusCode.RESOURCE_EXHAUSTED: ResourceExhaustedError,
     grpc.StatusCode.CANCELLED: CancelledError,
     grpc.StatusCode.DATA_LOSS: DataLossError,
