@@ -55,11 +55,20 @@ spec:
             # One conversion thread per CPU of the limit: orientd's default (0 = one per CPU)
             # would count the node's CPUs, not the container's.
             - --worker_threads=$(ORIENT_WORKER_THREADS)
-            # For when issue 7 lands (orientd has no such flags yet; passing them now would
-            # stop the pod at start with "Unknown command line flag"):
+            # Security (docs/reliability.md "Security"). Off by default: the pod then serves
+            # plaintext on the pod network (orientd logs a loud warning) and relies on the
+            # NetworkPolicy. To turn a part on, uncomment its args and set its volume below to
+            # `optional: false` (a missing Secret then holds the pod in ContainerCreating
+            # instead of orientd exiting 2 at start).
+            # Bearer tokens: the gRPC probes below keep working (health needs no token).
+            # - --auth_token_file=/etc/orient/auth/token
+            # TLS: the kubelet's gRPC probes speak plaintext only, so with TLS replace them by
+            # exec probes, e.g. ["orient", "health", "--server=127.0.0.1:50051",
+            # "--tls_ca=/etc/orient/tls/ca.crt", "--tls_server_name=NAME-IN-THE-CERT"]
+            # (ca.crt: the issuing CA, as cert-manager writes it into the Secret). Mutual TLS
+            # adds --tls_client_ca=FILE, and then the probe needs a client certificate too.
             # - --tls_cert=/etc/orient/tls/tls.crt
             # - --tls_key=/etc/orient/tls/tls.key
-            # - --auth_token_file=/etc/orient/auth/token
           env:
             - name: ORIENT_WORKER_THREADS
               valueFrom:
@@ -112,9 +121,9 @@ spec:
             capabilities:
               drop: ["ALL"]
           volumeMounts:
-            # TLS and token Secrets, mounted as files for orientd's planned --tls_cert,
-            # --tls_key and --auth_token_file (issue 7). `optional: true` below: the pod starts
-            # without them today; orientd does not read them yet.
+            # TLS and token Secrets, mounted as files for orientd's --tls_cert, --tls_key and
+            # --auth_token_file (commented out above). `optional: true` below while those
+            # args are off: the pod starts without the Secrets.
             - name: tls
               mountPath: /etc/orient/tls
               readOnly: true

@@ -1,6 +1,7 @@
-# The shape of the two Secrets deployment.yaml mounts (optional today; orientd reads them once
-# its TLS and token flags land, issue 7). Not in kustomization.yaml and not to be applied as is:
-# create the real ones from your files, e.g.
+# The shape of the two Secrets deployment.yaml mounts, for orientd's --tls_cert/--tls_key
+# (orient-tls) and --auth_token_file (orient-auth: one token a line, '#' comments ignored).
+# Not in kustomization.yaml and not to be applied as is: create the real ones from your files,
+# e.g.
 #   kubectl create secret tls orient-tls --cert=server.crt --key=server.key
 #   kubectl create secret generic orient-auth --from-file=token=./orient-token
 apiVersion: v1

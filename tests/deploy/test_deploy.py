@@ -909,18 +909,50 @@ def test_k8s_network_policy_and_pdb_select_the_pods(k8s, pod, exposed_port):
     assert pdb["selector"]["matchLabels"].items() <= labels.items()
 
 
-def test_k8s_secrets_are_mounted_as_files_and_optional_until_the_flags_exist(pod, container,
-                                                                             orientd_flags):
+# The Secret keys each Secret type or example holds (kubernetes.io/tls: tls.crt and tls.key).
+def secret_keys(secret: dict) -> Set[str]:
+    keys = set(secret.get("data") or {}) | set(secret.get("stringData") or {})
+    if secret.get("type") == "kubernetes.io/tls":
+        keys |= {"tls.crt", "tls.key"}
+    return keys
+
+
+# The security flags of orientd that read a mounted Secret file.
+SECRET_FILE_FLAGS = {"tls_cert", "tls_key", "tls_client_ca", "auth_token_file"}
+
+
+def test_k8s_secrets_are_mounted_as_files_and_optional_unless_used(pod, container, orientd_flags):
     volumes = {v["name"]: v for v in pod["spec"]["volumes"]}
     mounts = {m["name"]: m for m in container["volumeMounts"]}
     assert set(mounts) <= set(volumes)
     secrets = {name: v["secret"] for name, v in volumes.items() if "secret" in v}
     assert {"tls", "auth"} <= set(secrets)
+    assert SECRET_FILE_FLAGS <= orientd_flags, "orientd lost a security flag"
+    example = {s["metadata"]["name"]: s
+               for s in yaml.safe_load_all((K8S / "secrets.example.yaml").read_text())}
+    assert set(example) == {s["secretName"] for s in secrets.values()}
+    args = container_args(container)
+    # The security args, live or commented out ("# - --flag=PATH"), each read a file of a
+    # mounted Secret that its example holds.
+    commented = re.findall(r"^\s*#\s*-\s*(--[a-z_]+=\S+)\s*$",
+                           (K8S / "deployment.yaml").read_text(), re.MULTILINE)
+    security_args = [a for a in args + commented if flag_name(a) in SECRET_FILE_FLAGS]
+    assert {flag_name(a) for a in commented} >= {"tls_cert", "tls_key", "auth_token_file"} or \
+        {flag_name(a) for a in args} >= {"tls_cert", "tls_key", "auth_token_file"}
+    for arg in security_args:
+        path = pathlib.PurePosixPath(arg.split("=", 1)[1])
+        owners = [name for name, m in mounts.items()
+                  if path.parent == pathlib.PurePosixPath(m["mountPath"])]
+        assert owners, f"{arg}: no volume is mounted at {path.parent}"
+        secret = secrets[owners[0]]
+        assert path.name in secret_keys(example[secret["secretName"]]), \
+            f"{arg}: Secret {secret['secretName']} has no key {path.name}"
     for name, secret in secrets.items():
         assert mounts[name]["readOnly"] is True
-        # Until orientd reads them (issue 7), a missing Secret must not keep the pod from
-        # starting.
-        if not {"tls_cert", "tls_key", "auth_token_file"} <= orientd_flags:
-            assert secret.get("optional") is True, f"Secret volume {name} is not optional"
-    example = list(yaml.safe_load_all((K8S / "secrets.example.yaml").read_text()))
-    assert {s["metadata"]["name"] for s in example} == {s["secretName"] for s in secrets.values()}
+        used = any(arg.split("=", 1)[1].startswith(mounts[name]["mountPath"] + "/")
+                   for arg in args if flag_name(arg) in SECRET_FILE_FLAGS)
+        # Unused: a missing Secret must not keep the pod from starting. Used: it must, so the
+        # pod waits in ContainerCreating instead of orientd exiting 2 at start.
+        assert secret.get("optional") is (not used), (
+            f"Secret volume {name}: optional should be {not used} ("
+            f"{'read' if used else 'not read'} by the args)")
