@@ -5,7 +5,8 @@
 #
 # The sample waits for orientd's health check (gRPC health through `orient health`, declared in
 # docker/Dockerfile), streams 30 s of a Unity head-tracking path through it and exits.
-# orientd stays up, published on the host's loopback only (no TLS or auth yet: issue 7).
+# orientd stays up, published on the host's loopback only (plaintext, no token: see
+# docs/reliability.md "Security" to turn TLS and tokens on).
 name: orient
 
 services:
