@@ -4,6 +4,9 @@
 //   build/bin/orientd --listen=127.0.0.1:50051
 //   orientd listening on 127.0.0.1:50051        (stdout; logs go to stderr)
 //
+// Security (--tls_cert, --tls_key, --tls_client_ca, --auth_token_file) is server/security.h;
+// all of it is off by default, and plaintext off loopback logs a loud warning.
+//
 // SIGINT / SIGTERM: graceful shutdown. Health turns NOT_SERVING and no new call is accepted;
 // open streams go on being answered until their clients close them or --shutdown_grace passes;
 // then each remaining stream answers what it has read and ends with UNAVAILABLE, and orientd

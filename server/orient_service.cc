@@ -1,8 +1,17 @@
 #include "server/orient_service.h"
 
+#include <cstdint>
+#include <string>
+
+#include "absl/base/attributes.h"
+#include "absl/strings/str_cat.h"
+#include "absl/synchronization/mutex.h"
+#include "absl/time/clock.h"
+
 #include "core/convert.h"
 #include "server/convert_stream_reactor.h"
 #include "server/describe.h"
+#include "server/log.h"
 #include "server/proto_convert.h"
 #include "server/status_mapping.h"
 
@@ -22,6 +31,28 @@ absl::Status ConvertOnce(const v1::ConvertRequest& request, const ServiceOptions
   return absl::OkStatus();
 }
 
+// Logs a call refused for its token: at most one line per 10 s, with the count of the others,
+// so that a client retrying a bad token cannot flood the log.
+void LogRejected(const std::string& peer, absl::string_view why) {
+  ABSL_CONST_INIT static absl::Mutex mu(absl::kConstInit);
+  static absl::Time last = absl::InfinitePast();
+  static int64_t unlogged = 0;
+  const absl::Time now = absl::Now();
+  int64_t others = 0;
+  {
+    absl::MutexLock lock(&mu);
+    if (now - last < absl::Seconds(10)) {
+      ++unlogged;
+      return;
+    }
+    last = now;
+    others = unlogged;
+    unlogged = 0;
+  }
+  Log("auth: refused a call from %s: %s%s", peer, why,
+      others > 0 ? absl::StrCat(" (and ", others, " more since the last such line)") : "");
+}
+
 // A ConvertStream refused before its first read: finishes at once with `status`.
 class RejectedStream final
     : public grpc::ServerBidiReactor<v1::ConvertStreamRequest, v1::ConvertStreamResponse> {
@@ -39,7 +70,9 @@ OrientService::OrientService(const ServiceOptions& options, int worker_threads)
 
 absl::Status OrientService::Authenticate(grpc::CallbackServerContext* context) const {
   if (tokens_ == nullptr) return absl::OkStatus();
-  return tokens_->Check(context->client_metadata());
+  absl::Status status = tokens_->Check(context->client_metadata());
+  if (!status.ok()) LogRejected(context->peer(), status.message());
+  return status;
 }
 
 grpc::ServerUnaryReactor* OrientService::Convert(grpc::CallbackServerContext* context,

@@ -4,6 +4,7 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "server/flag_file.h"
 #include "server/security.h"
 #include "server/token_auth.h"
 
@@ -73,6 +74,31 @@ TEST(TokenAuthCheck, Metadata) {
   EXPECT_EQ(auth->Check(Md{{"authorization", "Bearer tok"}, {"authorization", "Bearer tok"}})
                 .code(),
             absl::StatusCode::kUnauthenticated);
+}
+
+TEST(ReadFlagFile, ErrorsNameTheFlagAndPath) {
+  absl::StatusOr<std::string> missing = ReadFlagFile("tls_cert", "/nonexistent/orient.crt");
+  EXPECT_EQ(missing.status().code(), absl::StatusCode::kNotFound);
+  EXPECT_THAT(missing.status().message(), HasSubstr("--tls_cert=/nonexistent/orient.crt: "));
+  absl::StatusOr<std::string> dir = ReadFlagFile("tls_key", "/");
+  EXPECT_EQ(dir.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(dir.status().message(), HasSubstr("not a regular file"));
+  EXPECT_EQ(ReadFlagFile("tls_key", "").status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(ReadFlagFile("x", "/dev/null").status().message(), HasSubstr("not a regular"));
+}
+
+TEST(LoadServerSecurity, FlagCombinations) {
+  SecurityFlags key_only;
+  key_only.tls_key = "k";
+  EXPECT_THAT(LoadServerSecurity(key_only).status().message(), HasSubstr("--tls_key needs"));
+  SecurityFlags ca_only;
+  ca_only.tls_client_ca = "ca";
+  EXPECT_THAT(LoadServerSecurity(ca_only).status().message(),
+              HasSubstr("--tls_client_ca needs --tls_cert"));
+  SecurityFlags missing_tokens;
+  missing_tokens.auth_token_file = "/nonexistent/tokens";
+  EXPECT_THAT(LoadServerSecurity(missing_tokens).status().message(),
+              HasSubstr("--auth_token_file=/nonexistent/tokens"));
 }
 
 TEST(LoadServerSecurity, NoFlagsIsPlaintextWithoutTokens) {

@@ -4,7 +4,12 @@
 #include <string>
 #include <vector>
 
+#include <grpcpp/grpcpp.h>
+
+#include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
 #include "gmock/gmock.h"
+#include "orient/v1/orient_service.grpc.pb.h"
 #include "gtest/gtest.h"
 #include "tests/security/test_certs.h"
 
@@ -100,6 +105,31 @@ TEST_F(StartupTest, LoopbackPlaintextDoesNotWarn) {
     EXPECT_THAT(run.err, HasSubstr("security: plaintext (no TLS)")) << listen;
     EXPECT_THAT(run.err, Not(HasSubstr("WARNING"))) << listen;
   }
+}
+
+TEST_F(StartupTest, RefusedTokensAreLoggedRateLimitedWithoutTheToken) {
+  constexpr char kWrong[] = "wrong-token-xyz";
+  StartupRun run = RunOrientdStartup(
+      {"--listen=127.0.0.1:0", "--auth_token_file=" + certs_.Write("log-tokens", "right\n")},
+      absl::Seconds(30), [&](const std::string& address) {
+        auto stub = v1::OrientService::NewStub(
+            grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
+        for (int i = 0; i < 3; ++i) {
+          grpc::ClientContext context;
+          context.set_deadline(absl::ToChronoTime(absl::Now() + absl::Seconds(10)));
+          context.AddMetadata("authorization", absl::StrCat("Bearer ", kWrong));
+          v1::DescribeResponse response;
+          EXPECT_EQ(stub->Describe(&context, v1::DescribeRequest(), &response).error_code(),
+                    grpc::StatusCode::UNAUTHENTICATED);
+        }
+      });
+  ASSERT_TRUE(run.listened) << run.err;
+  // One line for the three calls (one per 10 s at most), naming the peer and the reason.
+  EXPECT_THAT(run.err, HasSubstr("auth: refused a call from ipv4:127.0.0.1:"));
+  EXPECT_THAT(run.err, HasSubstr("the token is not accepted"));
+  const size_t first = run.err.find("auth: refused");
+  EXPECT_EQ(run.err.find("auth: refused", first + 1), std::string::npos) << run.err;
+  EXPECT_THAT(run.err, Not(HasSubstr(kWrong)));
 }
 
 TEST_F(StartupTest, TlsLogsWhatIsVerified) {

@@ -90,7 +90,8 @@ std::shared_ptr<grpc::ChannelCredentials> TestCerts::Credentials(const std::stri
   return grpc::SslCredentials(options);
 }
 
-StartupRun RunOrientdStartup(const std::vector<std::string>& flags, absl::Duration timeout) {
+StartupRun RunOrientdStartup(const std::vector<std::string>& flags, absl::Duration timeout,
+                             const std::function<void(const std::string&)>& while_listening) {
   StartupRun run;
   std::vector<std::string> args = {client_testing::kOrientdPath, "--worker_threads=1"};
   args.insert(args.end(), flags.begin(), flags.end());
@@ -137,6 +138,9 @@ StartupRun RunOrientdStartup(const std::vector<std::string>& flags, absl::Durati
       constexpr absl::string_view kPrefix = "orientd listening on ";
       run.listened = absl::StartsWith(stdout_text, kPrefix);
       if (run.listened) run.address = stdout_text.substr(kPrefix.size(), newline - kPrefix.size());
+      // stderr is a pipe read only by this loop: the calls must not log more than its buffer
+      // (64 KiB) holds, which a few refused calls never do.
+      if (run.listened && while_listening) while_listening(run.address);
       // orientd blocks SIGTERM until its sigwait, which follows every start-up log line, so
       // stopping it now loses none of them.
       kill(pid, SIGTERM);

@@ -9,6 +9,7 @@
 #ifndef ORIENT_TESTS_SECURITY_TEST_CERTS_H_
 #define ORIENT_TESTS_SECURITY_TEST_CERTS_H_
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -58,8 +59,11 @@ struct StartupRun {
   std::string address;     // the address it printed
   std::string err;         // everything on stderr
 };
-StartupRun RunOrientdStartup(const std::vector<std::string>& flags,
-                             absl::Duration timeout = absl::Seconds(20));
+// `while_listening`, if set, runs with the printed address before the SIGTERM (to send calls
+// whose log lines the test then reads).
+StartupRun RunOrientdStartup(
+    const std::vector<std::string>& flags, absl::Duration timeout = absl::Seconds(20),
+    const std::function<void(const std::string& address)>& while_listening = nullptr);
 
 }  // namespace orient::security_testing
 
