@@ -8,11 +8,14 @@ add_library(orient_server_lib
   describe.cc
   limits.cc
   listener_watch.cc
+  flag_file.cc
   log.cc
   orient_service.cc
   proto_convert.cc
+  security.cc
   status_mapping.cc
   stream_registry.cc
+  token_auth.cc
   work_queue.cc
 )
 add_library(orient::server ALIAS orient_server_lib)

@@ -1,12 +1,19 @@
 #include "server/orient_service.h"
 
 #include <algorithm>
+#include <cstdint>
+#include <string>
 
+#include "absl/base/attributes.h"
+#include "absl/strings/str_cat.h"
+#include "absl/synchronization/mutex.h"
 #include "absl/time/clock.h"
+
 #include "core/convert.h"
 #include "server/log.h"
 #include "server/convert_stream_reactor.h"
 #include "server/describe.h"
+#include "server/log.h"
 #include "server/proto_convert.h"
 #include "server/status_mapping.h"
 
@@ -25,6 +32,36 @@ absl::Status ConvertOnce(const v1::ConvertRequest& request, const ServiceOptions
   response->set_source_id(request.source_id());
   return absl::OkStatus();
 }
+
+// Logs a call refused for its token: at most one line per 10 s, with the count of the others,
+// so that a client retrying a bad token cannot flood the log.
+void LogRejected(const std::string& peer, absl::string_view why) {
+  ABSL_CONST_INIT static absl::Mutex mu(absl::kConstInit);
+  static absl::Time last = absl::InfinitePast();
+  static int64_t unlogged = 0;
+  const absl::Time now = absl::Now();
+  int64_t others = 0;
+  {
+    absl::MutexLock lock(&mu);
+    if (now - last < absl::Seconds(10)) {
+      ++unlogged;
+      return;
+    }
+    last = now;
+    others = unlogged;
+    unlogged = 0;
+  }
+  Log("auth: refused a call from %s: %s%s", peer, why,
+      others > 0 ? absl::StrCat(" (and ", others, " more since the last such line)") : "");
+}
+
+// A ConvertStream refused before its first read: finishes at once with `status`.
+class RejectedStream final
+    : public grpc::ServerBidiReactor<v1::ConvertStreamRequest, v1::ConvertStreamResponse> {
+ public:
+  explicit RejectedStream(const grpc::Status& status) { Finish(status); }
+  void OnDone() override { delete this; }
+};
 
 }  // namespace
 
@@ -50,10 +87,21 @@ OrientService::~OrientService() {
   if (idle_sweep_.joinable()) idle_sweep_.join();
 }
 
+absl::Status OrientService::Authenticate(grpc::CallbackServerContext* context) const {
+  if (tokens_ == nullptr) return absl::OkStatus();
+  absl::Status status = tokens_->Check(context->client_metadata());
+  if (!status.ok()) LogRejected(context->peer(), status.message());
+  return status;
+}
+
 grpc::ServerUnaryReactor* OrientService::Convert(grpc::CallbackServerContext* context,
                                                  const v1::ConvertRequest* request,
                                                  v1::ConvertResponse* response) {
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  if (absl::Status auth = Authenticate(context); !auth.ok()) {
+    reactor->Finish(ToGrpcStatus(auth));
+    return reactor;
+  }
   // request, response and reactor live until Finish; the conversion runs off gRPC's threads.
   workers_.Post([this, request, response, reactor] {
     reactor->Finish(ToGrpcStatus(ConvertOnce(*request, options_, response)));
@@ -63,6 +111,9 @@ grpc::ServerUnaryReactor* OrientService::Convert(grpc::CallbackServerContext* co
 
 grpc::ServerBidiReactor<v1::ConvertStreamRequest, v1::ConvertStreamResponse>*
 OrientService::ConvertStream(grpc::CallbackServerContext* context) {
+  if (absl::Status auth = Authenticate(context); !auth.ok()) {
+    return new RejectedStream(ToGrpcStatus(auth));  // deletes itself in OnDone
+  }
   // Deletes itself in OnDone.
   return new ConvertStreamReactor(context, options_, &workers_, &streams_);
 }
@@ -70,8 +121,12 @@ OrientService::ConvertStream(grpc::CallbackServerContext* context) {
 grpc::ServerUnaryReactor* OrientService::Describe(grpc::CallbackServerContext* context,
                                                   const v1::DescribeRequest* /*request*/,
                                                   v1::DescribeResponse* response) {
-  *response = describe_;
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  if (absl::Status auth = Authenticate(context); !auth.ok()) {
+    reactor->Finish(ToGrpcStatus(auth));
+    return reactor;
+  }
+  *response = describe_;
   reactor->Finish(grpc::Status::OK);
   return reactor;
 }

@@ -42,6 +42,7 @@
 namespace orient::server_testing {
 namespace {
 
+using ::testing::AnyOf;
 using ::testing::HasSubstr;
 using Stream = grpc::ClientReaderWriter<v1::ConvertStreamRequest, v1::ConvertStreamResponse>;
 
@@ -779,7 +780,12 @@ TEST_F(FaultMatrix, SigtermUnderLoadLosesNothingAcknowledged) {
   absl::SleepFor(absl::Milliseconds(500));
   signalled = true;
   server_->Signal(SIGTERM);
-  absl::StatusOr<int> health = CheckHealth(server_->NewChannel().get(), "", absl::Seconds(2));
+  // The signal is handled asynchronously: health must turn NOT_SERVING (2) within a moment.
+  absl::StatusOr<int> health;
+  const absl::Time turn_by = absl::Now() + absl::Seconds(2);
+  do {
+    health = CheckHealth(server_->NewChannel().get(), "", absl::Seconds(2));
+  } while (health.ok() && *health == 1 && absl::Now() < turn_by);
   EXPECT_TRUE(!health.ok() || *health == 2) << "health after SIGTERM: " << *health;
   for (std::thread& t : threads) t.join();
   for (int s = 0; s < kStreams; ++s) {
@@ -789,7 +795,11 @@ TEST_F(FaultMatrix, SigtermUnderLoadLosesNothingAcknowledged) {
       EXPECT_EQ(answered[s], sent[s]) << "stream " << s;
     } else {
       EXPECT_EQ(ends[s].code(), absl::StatusCode::kUnavailable) << "stream " << s << ": " << ends[s];
-      EXPECT_THAT(std::string(ends[s].message()), HasSubstr("every request read was answered"));
+      // orientd's own message, unless the client, still writing, saw the connection close
+      // before it read the trailers (gRPC then reports the transport's error).
+      EXPECT_THAT(std::string(ends[s].message()),
+                  AnyOf(HasSubstr("every request read was answered"), HasSubstr("Broken pipe"),
+                        HasSubstr("Socket closed"), HasSubstr("Connection reset")));
     }
     EXPECT_GT(answered[s], 1u) << "stream " << s;
   }

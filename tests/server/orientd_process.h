@@ -33,9 +33,17 @@ class OrientdProcess {
   // Starts orientd with --listen=127.0.0.1:0 and `extra_flags` ("--max_batch=10"), and waits
   // (up to `timeout`) until it listens and its health check says SERVING. With
   // `stderr_path`, the server's logs go to that file instead of the test's stderr.
+  // `credentials` (for a server started with --tls_cert) are those of NewChannel(); null:
+  // plaintext.
   static absl::StatusOr<std::unique_ptr<OrientdProcess>> Start(
       const std::vector<std::string>& extra_flags = {},
-      absl::Duration timeout = absl::Seconds(20), const std::string& stderr_path = "");
+      absl::Duration timeout = absl::Seconds(20), const std::string& stderr_path = "",
+      std::shared_ptr<grpc::ChannelCredentials> credentials = nullptr);
+  static absl::StatusOr<std::unique_ptr<OrientdProcess>> Start(
+      const std::vector<std::string>& extra_flags, absl::Duration timeout,
+      std::shared_ptr<grpc::ChannelCredentials> credentials) {
+    return Start(extra_flags, timeout, "", std::move(credentials));
+  }
 
   ~OrientdProcess();
   OrientdProcess(const OrientdProcess&) = delete;
@@ -45,8 +53,11 @@ class OrientdProcess {
   const std::string& address() const { return address_; }
   pid_t pid() const { return pid_; }
 
-  // A new insecure channel to the server (each call: a new connection).
+  // A new channel to the server (each call: a new connection), with the credentials given to
+  // Start (plaintext by default), or with `credentials`.
   std::shared_ptr<grpc::Channel> NewChannel() const;
+  std::shared_ptr<grpc::Channel> NewChannel(
+      std::shared_ptr<grpc::ChannelCredentials> credentials) const;
 
   // Sends `signal` to the server.
   void Signal(int signal) const;
@@ -65,6 +76,7 @@ class OrientdProcess {
   int stdout_fd_;
   bool exited_ = false;
   std::string address_;
+  std::shared_ptr<grpc::ChannelCredentials> credentials_;
 };
 
 // The health status of `service` ("" for the server as a whole) by grpc.health.v1.Health/Check:
