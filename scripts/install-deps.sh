@@ -19,6 +19,8 @@ BUILD_PACKAGES=(
   build-essential cmake pkg-config
   # libraries
   libabsl-dev libprotobuf-dev protobuf-compiler libgrpc++-dev protobuf-compiler-grpc
+  # orientd's Prometheus metrics (--metrics_listen)
+  prometheus-cpp-dev
 )
 
 # Everything `make test`, `make bench` and `make demo` need beyond the build.
@@ -35,9 +37,11 @@ TEST_PACKAGES=(
 
 # The packages owning every shared library build/bin/orientd and build/bin/orient link
 # directly (readelf -d ... NEEDED, then dpkg -S); apt pulls in what those load in turn
-# (libssl3, libre2-9, libc-ares2, zlib1g). tests/deploy checks this list against the binaries.
+# (libssl3, libre2-9, libc-ares2, zlib1g, libcivetweb1). tests/deploy checks this list against
+# the binaries.
 RUNTIME_PACKAGES=(
   libgrpc++1.51 libgrpc29 libprotobuf32 libabsl20220623 libstdc++6 libgcc-s1 libc6
+  libprometheus-cpp-core1.0 libprometheus-cpp-pull1.0
 )
 
 # The orient Python package (assembled by the build in build/python) and its samples, without

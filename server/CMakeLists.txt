@@ -2,11 +2,14 @@
 # tools may link too.
 find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
+# Debian's prometheus-cpp-dev (scripts/install-deps.sh): counters and the /metrics HTTP server.
+find_package(prometheus-cpp CONFIG REQUIRED)
 
 add_library(orient_server_lib
   convert_stream_reactor.cc
   describe.cc
   log.cc
+  metrics.cc
   orient_service.cc
   proto_convert.cc
   status_mapping.cc
@@ -20,7 +23,7 @@ target_link_libraries(orient_server_lib
   PUBLIC orient::core orient::proto gRPC::grpc++
          absl::status absl::statusor absl::strings absl::str_format absl::span
          absl::synchronization absl::time absl::flat_hash_set
-  PRIVATE orient::warnings)
+  PRIVATE prometheus-cpp::core prometheus-cpp::pull orient::warnings)
 
 add_executable(orientd main.cc)
 target_link_libraries(orientd PRIVATE

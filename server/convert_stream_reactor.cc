@@ -18,49 +18,44 @@ absl::Status ForRequest(uint64_t sequence, const absl::Status& status) {
                       absl::StrCat("request sequence ", sequence, ": ", status.message()));
 }
 
-const char* CodeName(grpc::StatusCode code) {
-  switch (code) {
-    case grpc::StatusCode::OK:
-      return "OK";
-    case grpc::StatusCode::CANCELLED:
-      return "CANCELLED";
-    case grpc::StatusCode::INVALID_ARGUMENT:
-      return "INVALID_ARGUMENT";
-    case grpc::StatusCode::UNAVAILABLE:
-      return "UNAVAILABLE";
-    case grpc::StatusCode::INTERNAL:
-      return "INTERNAL";
-    default:
-      return "OTHER";
-  }
-}
-
-// "samples_in=… samples_out=… errors=… (non_finite=2 timestamp_out_of_order=1) gimbal_locked=…
-// gaps=… skipped_grid_points=…", for the end-of-stream log line.
-std::string SummaryText(const StreamSummary& s) {
-  std::string kinds;
+// Adds the stream's totals to `event`: samples=… samples_out=… errors=… errors_non_finite=…
+// (one key per kind seen) gimbal_locked=… gaps=… skipped_grid_points=….
+void AddSummary(const StreamSummary& s, LogEvent* event) {
+  event->Add("samples", s.samples_in).Add("samples_out", s.samples_out).Add("errors", s.errors());
   for (int kind = 1; kind < kSampleErrorKinds; ++kind) {
     if (s.errors_by_kind[kind] == 0) continue;
-    absl::StrAppend(&kinds, kinds.empty() ? "" : " ",
-                    SampleErrorName(static_cast<SampleError>(kind)), "=", s.errors_by_kind[kind]);
+    event->Add(absl::StrCat("errors_", SampleErrorName(static_cast<SampleError>(kind))),
+               s.errors_by_kind[kind]);
   }
-  return absl::StrFormat(
-      "samples_in=%d samples_out=%d errors=%d%s gimbal_locked=%d gaps=%d skipped_grid_points=%d",
-      s.samples_in, s.samples_out, s.errors(), kinds.empty() ? "" : absl::StrCat(" (", kinds, ")"),
-      s.gimbal_locked, s.gaps, s.skipped_grid_points);
+  event->Add("gimbal_locked", s.gimbal_locked)
+      .Add("gaps", s.gaps)
+      .Add("skipped_grid_points", s.skipped_grid_points);
+}
+
+// The part of `now` not yet in `counted`, per error kind; `counted` becomes `now`.
+int64_t TakeNew(const StreamSummary& now, StreamSummary* counted,
+                int64_t (&errors_by_kind)[kSampleErrorKinds]) {
+  const int64_t samples = now.samples_in - counted->samples_in;
+  for (int kind = 0; kind < kSampleErrorKinds; ++kind) {
+    errors_by_kind[kind] = now.errors_by_kind[kind] - counted->errors_by_kind[kind];
+  }
+  *counted = now;
+  return samples;
 }
 
 }  // namespace
 
 ConvertStreamReactor::ConvertStreamReactor(grpc::CallbackServerContext* context,
                                            const ServiceOptions& options, WorkQueue* workers,
-                                           StreamRegistry* registry)
+                                           StreamRegistry* registry, Metrics* metrics)
     : workers_(workers),
       registry_(registry),
+      metrics_(metrics),
       id_(registry->NextId()),
       peer_(context->peer()),
       start_(absl::Now()),
       batches_(options) {
+  metrics_->StreamOpened();
   registry_->Add(this);
   absl::MutexLock lock(&mu_);
   free_.reserve(kSlots);
@@ -83,6 +78,7 @@ void ConvertStreamReactor::OnReadDone(bool ok) {
       return;
     } else {
       converting_ = true;
+      read_at_ = absl::Now();
       current_ = free_.back();  // a read is only started while a slot is free
       free_.pop_back();
     }
@@ -98,6 +94,13 @@ void ConvertStreamReactor::OnReadDone(bool ok) {
 void ConvertStreamReactor::Process() {
   Response* response = current_;
   absl::Status status = Handle(response);
+  if (stream_.has_value()) {
+    // Per batch, never per sample: what this request added to the stream's totals.
+    int64_t errors_by_kind[kSampleErrorKinds];
+    const int64_t samples = TakeNew(stream_->summary(), &counted_, errors_by_kind);
+    if (status.ok()) metrics_->RecordBatch(Rpc::kConvertStream, samples, errors_by_kind);
+    metrics_->RecordStreamMessage(absl::Now() - read_at_);
+  }
   std::optional<grpc::Status> finish;
   {
     absl::MutexLock lock(&mu_);
@@ -173,11 +176,16 @@ absl::Status ConvertStreamReactor::Handle(Response* response) {
   if (!req.source_id().empty()) source_id_ = req.source_id();
   if (first) {
     logged_start_ = true;
-    Log("stream %d start peer=%s from=%s to=%s source_id=%s continuous=%d resample_hz=%g "
-        "max_gap_ns=%d",
-        id_, peer_, from_text_, to_text_, source_id_.empty() ? "-" : source_id_,
-        stream_options_.continuous ? 1 : 0, stream_options_.resample_hz,
-        stream_options_.max_gap_ns);
+    LogEvent("stream_start")
+        .Add("stream", id_)
+        .Add("peer", peer_)
+        .Add("from", from_text_)
+        .Add("to", to_text_)
+        .Add("source_id", source_id_)
+        .Add("continuous", stream_options_.continuous)
+        .Add("resample_hz", stream_options_.resample_hz)
+        .Add("max_gap_ns", stream_options_.max_gap_ns)
+        .Log();
   }
 
   // Fields are set one by one, not by response->Clear(), which would free the result's
@@ -273,15 +281,31 @@ void ConvertStreamReactor::OnDone() {
   {
     absl::MutexLock lock(&mu_);
     const grpc::Status& end = end_.has_value() ? *end_ : grpc::Status::OK;
-    if (!logged_start_) Log("stream %d start peer=%s (no valid first request)", id_, peer_);
-    Log("stream %d end peer=%s from=%s to=%s spec_changes=%d requests=%d responses=%d "
-        "%s duration=%s status=%s%s%s",
-        id_, peer_, from_text_.empty() ? "-" : from_text_, to_text_.empty() ? "-" : to_text_,
-        spec_changes_, requests_, responses_,
-        stream_.has_value() ? SummaryText(stream_->summary()) : "samples_in=0 samples_out=0",
-        absl::FormatDuration(absl::Now() - start_),
-        cancelled_ ? "CANCELLED" : CodeName(end.error_code()),
-        cancelled_ || end.ok() ? "" : " message=", cancelled_ ? "" : end.error_message());
+    const absl::StatusCode code = cancelled_
+                                      ? absl::StatusCode::kCancelled
+                                      : static_cast<absl::StatusCode>(end.error_code());
+    if (!logged_start_) {
+      LogEvent("stream_start")
+          .Add("stream", id_)
+          .Add("peer", peer_)
+          .Add("note", "no valid first request")
+          .Log();
+    }
+    LogEvent event("stream_end");
+    event.Add("stream", id_)
+        .Add("peer", peer_)
+        .Add("from", from_text_)
+        .Add("to", to_text_)
+        .Add("spec_changes", spec_changes_)
+        .Add("requests", requests_)
+        .Add("responses", responses_);
+    AddSummary(stream_.has_value() ? stream_->summary() : StreamSummary(), &event);
+    event.Add("status", absl::StatusCodeToString(code))
+        .AddSeconds("duration_s", absl::Now() - start_);
+    if (code != absl::StatusCode::kOk && !cancelled_) event.Add("message", end.error_message());
+    event.Log();
+    metrics_->RecordRpcEnd(Rpc::kConvertStream, code, absl::ZeroDuration());
+    metrics_->StreamClosed();
   }
   registry_->Remove(this);
   delete this;

@@ -1,7 +1,7 @@
 // ConvertStreamReactor: one ConvertStream call, on gRPC's callback API.
 //
 //   // in OrientService::ConvertStream:
-//   return new ConvertStreamReactor(context, options_, &workers_, &registry_);
+//   return new ConvertStreamReactor(context, options_, &workers_, &registry_, &metrics_);
 //
 // The pipeline of one stream, one stage at a time per request:
 //
@@ -55,6 +55,7 @@
 #include "core/convert.h"
 #include "core/stream.h"
 #include "orient/v1/convert.pb.h"
+#include "server/metrics.h"
 #include "server/proto_convert.h"
 #include "server/service_options.h"
 #include "server/stream_registry.h"
@@ -65,10 +66,10 @@ namespace orient::server {
 class ConvertStreamReactor final
     : public grpc::ServerBidiReactor<v1::ConvertStreamRequest, v1::ConvertStreamResponse> {
  public:
-  // Registers with `registry` and starts the first read. `workers` and `registry` must
-  // outlive the call (the service owns both).
+  // Registers with `registry` and starts the first read. `workers`, `registry` and `metrics`
+  // must outlive the call (the service owns them).
   ConvertStreamReactor(grpc::CallbackServerContext* context, const ServiceOptions& options,
-                       WorkQueue* workers, StreamRegistry* registry);
+                       WorkQueue* workers, StreamRegistry* registry, Metrics* metrics);
 
   // Stops the stream: no further read; the request being converted, if any, and every queued
   // response are still written; then the call finishes with `code` and `message`. Safe from
@@ -99,6 +100,7 @@ class ConvertStreamReactor final
   // Fixed at construction.
   WorkQueue* const workers_;
   StreamRegistry* const registry_;
+  Metrics* const metrics_;
   const int64_t id_;
   const std::string peer_;
   const absl::Time start_;
@@ -107,6 +109,7 @@ class ConvertStreamReactor final
   // file), and each hands over to the next through mu_, so these need no lock of their own.
   Request request_;
   Response* current_ = nullptr;  // the slot Process fills
+  absl::Time read_at_;           // when request_ was read, for the per-message latency
   std::optional<StreamConverter> stream_;  // set by the first valid request
   StreamOptions stream_options_;           // from the first request
   BatchConverter batches_;
@@ -116,6 +119,7 @@ class ConvertStreamReactor final
   int64_t spec_changes_ = 0;
   int64_t requests_ = 0;
   bool logged_start_ = false;
+  StreamSummary counted_;  // the part of the summary already added to metrics_
 
   absl::Mutex mu_;
   std::array<Response, kSlots> slots_;

@@ -3,6 +3,7 @@
 //
 //   build/bin/orientd --listen=127.0.0.1:50051
 //   orientd listening on 127.0.0.1:50051        (stdout; logs go to stderr)
+//   orientd metrics on 127.0.0.1:9464           (the next line, with --metrics_listen)
 //
 // SIGINT / SIGTERM: graceful shutdown. Health turns NOT_SERVING and no new call is accepted;
 // open streams go on being answered until their clients close them or --shutdown_grace passes;
@@ -30,6 +31,7 @@
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
 #include "server/log.h"
+#include "server/metrics.h"
 #include "server/orient_service.h"
 #include "server/service_options.h"
 
@@ -41,6 +43,10 @@ ABSL_FLAG(int, max_batch, orient::server::ServiceOptions().max_batch,
 ABSL_FLAG(int64_t, max_message_bytes, orient::server::ServiceOptions().max_message_bytes,
           "Largest message received or sent, in bytes.");
 ABSL_FLAG(int, worker_threads, 0, "Threads converting batches; 0 means one per CPU.");
+ABSL_FLAG(std::string, metrics_listen, "",
+          "Serve Prometheus metrics over HTTP at http://IPV4:PORT/metrics, e.g. 127.0.0.1:9464 "
+          "(0.0.0.0:9464 in a container). Empty: off. Port 0 picks a free port; the chosen "
+          "address is printed on stdout after the gRPC one.");
 ABSL_FLAG(absl::Duration, shutdown_grace, absl::Seconds(10),
           "On SIGINT/SIGTERM, how long open streams are still served before they are ended "
           "with UNAVAILABLE.");
@@ -98,9 +104,12 @@ int main(int argc, char** argv) {
 
   // The largest result: a full batch of matrices (9 doubles a sample) and a gimbal flag.
   if (static_cast<int64_t>(options.max_batch) * (9 * 8 + 1) > options.max_message_bytes) {
-    orient::server::Log("warning: a full batch of %d matrices would exceed --max_message_bytes=%d;"
-                        " such batches get RESOURCE_EXHAUSTED",
-                        options.max_batch, options.max_message_bytes);
+    orient::server::LogEvent("config_warning", orient::server::LogLevel::kWarning)
+        .Add("msg", "a full batch of matrices would exceed --max_message_bytes; such batches "
+                    "get RESOURCE_EXHAUSTED")
+        .Add("max_batch", options.max_batch)
+        .Add("max_message_bytes", options.max_message_bytes)
+        .Log();
   }
 
   orient::server::OrientService service(options, workers);
@@ -122,23 +131,46 @@ int main(int argc, char** argv) {
   health->SetServingStatus(true);
   health->SetServingStatus(orient::v1::OrientService::service_full_name(), true);
 
+  std::unique_ptr<orient::server::MetricsServer> metrics;
+  const std::string metrics_listen = absl::GetFlag(FLAGS_metrics_listen);
+  if (!metrics_listen.empty()) {
+    absl::StatusOr<std::unique_ptr<orient::server::MetricsServer>> started =
+        orient::server::MetricsServer::Start(metrics_listen, service.metrics());
+    if (!started.ok()) {
+      std::fprintf(stderr, "orientd: %s\n", std::string(started.status().message()).c_str());
+      server->Shutdown();
+      return started.status().code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
+    }
+    metrics = *std::move(started);
+  }
+
   const std::string address = BoundAddress(listen, port);
   std::printf("orientd listening on %s\n", address.c_str());
+  if (metrics != nullptr) std::printf("orientd metrics on %s\n", metrics->address().c_str());
   std::fflush(stdout);
-  orient::server::Log("serving on %s (max_batch=%d max_message_bytes=%d worker_threads=%d "
-                      "shutdown_grace=%s)",
-                      address, options.max_batch, options.max_message_bytes, workers,
-                      absl::FormatDuration(grace));
+  orient::server::LogEvent("serving")
+      .Add("address", address)
+      .Add("metrics", metrics != nullptr ? metrics->address() : "off")
+      .Add("max_batch", options.max_batch)
+      .Add("max_message_bytes", options.max_message_bytes)
+      .Add("worker_threads", workers)
+      .AddSeconds("shutdown_grace_s", grace)
+      .Log();
 
   int sig = 0;
   sigwait(&signals, &sig);
   const absl::Time grace_end = absl::Now() + grace;
-  orient::server::Log("%s: shutting down; open streams are served for up to %s",
-                      SignalName(sig), absl::FormatDuration(grace));
+  orient::server::LogEvent("shutdown_start")
+      .Add("signal", SignalName(sig))
+      .Add("open_streams", service.open_streams())
+      .AddSeconds("grace_s", grace)
+      .Log();
   std::thread([signals] {
     int again = 0;
     sigwait(&signals, &again);
-    orient::server::Log("%s again: exiting now", SignalName(again));
+    orient::server::LogEvent("shutdown_forced", orient::server::LogLevel::kWarning)
+        .Add("signal", SignalName(again))
+        .Log();
     std::_Exit(1);
   }).detach();
 
@@ -152,10 +184,13 @@ int main(int argc, char** argv) {
     const int n = service.StopStreams(absl::StatusCode::kUnavailable,
                                       "orientd is shutting down; every request read was "
                                       "answered; reconnect to continue");
-    orient::server::Log("grace over: ending %d open stream(s) with UNAVAILABLE", n);
+    orient::server::LogEvent("grace_over", orient::server::LogLevel::kWarning)
+        .Add("streams_ended", n)
+        .Add("status", "UNAVAILABLE")
+        .Log();
   }
   shutdown.join();
   server->Wait();
-  orient::server::Log("stopped");
+  orient::server::LogEvent("stopped").Log();
   return 0;
 }

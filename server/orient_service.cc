@@ -1,5 +1,6 @@
 #include "server/orient_service.h"
 
+#include "absl/time/clock.h"
 #include "core/convert.h"
 #include "server/convert_stream_reactor.h"
 #include "server/describe.h"
@@ -9,9 +10,9 @@
 namespace orient::server {
 namespace {
 
-// The whole of a unary Convert, on a worker thread.
+// The whole of a unary Convert, on a worker thread; an accepted batch is added to `metrics`.
 absl::Status ConvertOnce(const v1::ConvertRequest& request, const ServiceOptions& options,
-                         v1::ConvertResponse* response) {
+                         v1::ConvertResponse* response, Metrics* metrics) {
   absl::StatusOr<Converter> converter = ConverterFromProto(request.from(), request.to());
   if (!converter.ok()) return converter.status();
   FillConversionInfo(*converter, response->mutable_conversion());
@@ -19,6 +20,7 @@ absl::Status ConvertOnce(const v1::ConvertRequest& request, const ServiceOptions
   absl::Status status = batches.Convert(*converter, request.batch(), response->mutable_result());
   if (!status.ok()) return status;
   response->set_source_id(request.source_id());
+  metrics->RecordBatch(Rpc::kConvert, batches.samples(), batches.errors_by_kind());
   return absl::OkStatus();
 }
 
@@ -33,9 +35,12 @@ grpc::ServerUnaryReactor* OrientService::Convert(grpc::CallbackServerContext* co
                                                  const v1::ConvertRequest* request,
                                                  v1::ConvertResponse* response) {
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  const absl::Time start = absl::Now();
   // request, response and reactor live until Finish; the conversion runs off gRPC's threads.
-  workers_.Post([this, request, response, reactor] {
-    reactor->Finish(ToGrpcStatus(ConvertOnce(*request, options_, response)));
+  workers_.Post([this, request, response, reactor, start] {
+    const absl::Status status = ConvertOnce(*request, options_, response, &metrics_);
+    metrics_.RecordRpcEnd(Rpc::kConvert, status.code(), absl::Now() - start);
+    reactor->Finish(ToGrpcStatus(status));
   });
   return reactor;
 }
@@ -43,14 +48,16 @@ grpc::ServerUnaryReactor* OrientService::Convert(grpc::CallbackServerContext* co
 grpc::ServerBidiReactor<v1::ConvertStreamRequest, v1::ConvertStreamResponse>*
 OrientService::ConvertStream(grpc::CallbackServerContext* context) {
   // Deletes itself in OnDone.
-  return new ConvertStreamReactor(context, options_, &workers_, &streams_);
+  return new ConvertStreamReactor(context, options_, &workers_, &streams_, &metrics_);
 }
 
 grpc::ServerUnaryReactor* OrientService::Describe(grpc::CallbackServerContext* context,
                                                   const v1::DescribeRequest* /*request*/,
                                                   v1::DescribeResponse* response) {
+  const absl::Time start = absl::Now();
   *response = describe_;
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  metrics_.RecordRpcEnd(Rpc::kDescribe, absl::StatusCode::kOk, absl::Now() - start);
   reactor->Finish(grpc::Status::OK);
   return reactor;
 }

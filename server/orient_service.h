@@ -18,6 +18,7 @@
 #include "absl/strings/string_view.h"
 #include "absl/time/time.h"
 #include "orient/v1/orient_service.grpc.pb.h"
+#include "server/metrics.h"
 #include "server/service_options.h"
 #include "server/stream_registry.h"
 #include "server/work_queue.h"
@@ -45,10 +46,13 @@ class OrientService final : public v1::OrientService::CallbackService {
     return streams_.StopAll(code, message);
   }
   int open_streams() { return streams_.size(); }
+  // The service's counters, for MetricsServer (metrics.h).
+  const Metrics& metrics() const { return metrics_; }
 
  private:
   const ServiceOptions options_;
   const v1::DescribeResponse describe_;  // built once
+  Metrics metrics_;  // before the streams and workers, which record into it until they end
   // Declared last, destroyed first: the queue's destructor runs the tasks still queued, which
   // may touch the registry.
   StreamRegistry streams_;

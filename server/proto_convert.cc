@@ -369,6 +369,7 @@ void BatchConverter::AddErrors(const Converter& converter, int n, v1::BatchResul
     e->set_code(SampleErrorCodeToProto(s.error));
     e->set_message(std::string(converter.SampleToStatus(s).message()));
     ++errors_;
+    ++errors_by_kind_[static_cast<int>(s.error)];
   }
 }
 

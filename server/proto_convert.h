@@ -13,6 +13,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "absl/types/span.h"
 #include "core/convert.h"
 #include "core/euler.h"
 #include "core/spec.h"
@@ -86,6 +87,8 @@ class BatchConverter {
   // Samples and rejected samples over every Convert call (for the stream's log line).
   int64_t samples() const { return samples_; }
   int64_t errors() const { return errors_; }
+  // The rejected samples by kind (indexed by SampleError), for the metrics.
+  absl::Span<const int64_t> errors_by_kind() const { return errors_by_kind_; }
 
  private:
   int max_batch_;
@@ -100,6 +103,7 @@ class BatchConverter {
   StreamOutput stream_out_;           // ConvertStream's output, capacity kept between batches
   int64_t samples_ = 0;
   int64_t errors_ = 0;
+  int64_t errors_by_kind_[kSampleErrorKinds] = {};
 };
 
 }  // namespace orient::server

@@ -31,7 +31,13 @@
 #include "client/cpp/status.h"
 #include "client/cpp/time_column.h"
 
-ABSL_FLAG(std::string, server, "127.0.0.1:50051", "orientd's address, HOST:PORT");
+ABSL_FLAG(std::string, server, "127.0.0.1:50051",
+          "orientd's address, HOST:PORT, or any gRPC target: dns:///HOST:PORT (every address "
+          "the name resolves to), ipv4:IP:PORT,IP:PORT,...");
+ABSL_FLAG(std::string, lb, "pick_first",
+          "load balancing over the target's addresses: pick_first (one server) or round_robin "
+          "(each call to the next server; one conversion is one stream, so it stays on one "
+          "server)");
 ABSL_FLAG(absl::Duration, timeout, absl::Seconds(10),
           "deadline of each unary call (describe, health), e.g. 500ms, 10s");
 ABSL_FLAG(std::string, from, "", "the input spec, e.g. quat@ned, euler:ZYX:deg, quat:xyzw@unity");
@@ -98,7 +104,7 @@ const std::vector<Subcommand>& Subcommands() {
        "one row per grid time instead of one per input row; --max_gap=SECONDS reports gaps.\n"
        "Times (--time_column) must then increase; a row whose time does not is a bad row. The\n"
        "stream's summary (samples in/out, errors by kind, gimbal-locked, gaps) ends stderr.",
-       {"server", "from", "to", "input", "output", "time_column", "time_unit", "continuous",
+       {"server", "lb", "from", "to", "input", "output", "time_column", "time_unit", "continuous",
         "resample_hz", "max_gap", "header", "on_error", "batch_size", "stream_timeout",
         "source_id", "progress"},
        "  # PX4 attitude (NED/FRD, w x y z) to ROS roll/pitch/yaw in degrees:\n"
@@ -114,13 +120,13 @@ const std::vector<Subcommand>& Subcommands() {
       {"describe",
        "list the representations, options, frames and limits the server supports",
        "orient describe [--json] [--server=ADDR]",
-       {"server", "timeout", "json"},
+       {"server", "lb", "timeout", "json"},
        "  orient describe\n"
        "  orient describe --json --server=orient.internal:50051"},
       {"health",
        "check that the server is serving (exit 0 if SERVING)",
        "orient health [--service=NAME] [--server=ADDR]",
-       {"server", "timeout", "service"},
+       {"server", "lb", "timeout", "service"},
        "  orient health\n"
        "  orient health --service=orient.v1.OrientService --timeout=2s"},
   };
@@ -202,6 +208,9 @@ absl::StatusOr<client::OrientClient> MakeClient() {
   client::ClientOptions options;
   options.timeout = absl::GetFlag(FLAGS_timeout);
   options.stream_timeout = absl::GetFlag(FLAGS_stream_timeout);
+  options.lb = absl::GetFlag(FLAGS_lb);
+  absl::StatusOr<std::string> lb = client::LbServiceConfig(options.lb);
+  if (!lb.ok()) return absl::InvalidArgumentError(absl::StrCat("--lb: ", lb.status().message()));
   return client::OrientClient::Create(absl::GetFlag(FLAGS_server), options);
 }
 

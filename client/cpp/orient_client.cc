@@ -10,6 +10,8 @@
 #include <utility>
 
 #include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "client/cpp/status.h"
 
 namespace orient::client {
@@ -35,12 +37,23 @@ OrientClient::OrientClient(std::shared_ptr<grpc::Channel> channel, const ClientO
       health_(grpc::health::v1::Health::NewStub(channel_)),
       options_(options) {}
 
+absl::StatusOr<std::string> LbServiceConfig(absl::string_view lb) {
+  for (absl::string_view policy : kLbPolicies) {
+    if (lb == policy) return absl::StrCat(R"({"loadBalancingConfig":[{")", lb, R"(":{}}]})");
+  }
+  return absl::InvalidArgumentError(absl::StrCat(
+      "load-balancing policy '", lb, "' is not one of ", absl::StrJoin(kLbPolicies, ", ")));
+}
+
 absl::StatusOr<OrientClient> OrientClient::Create(absl::string_view target,
                                                   const ClientOptions& options) {
   if (target.empty()) {
     return absl::InvalidArgumentError("server address is empty: expected HOST:PORT");
   }
+  absl::StatusOr<std::string> service_config = LbServiceConfig(options.lb);
+  if (!service_config.ok()) return service_config.status();
   grpc::ChannelArguments args;
+  args.SetServiceConfigJSON(*service_config);
   args.SetMaxReceiveMessageSize(ClampToInt(options.max_message_bytes));
   args.SetMaxSendMessageSize(ClampToInt(options.max_message_bytes));
   auto channel =

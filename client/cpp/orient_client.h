@@ -40,13 +40,26 @@ struct ClientOptions {
   absl::Duration stream_timeout = absl::InfiniteDuration();
   // The largest message sent or received, in bytes (orientd's default is 16 MiB).
   int64_t max_message_bytes = 16 << 20;
+  // gRPC's load-balancing policy over the addresses the target resolves to (kLbPolicies):
+  // "pick_first", gRPC's default, sends every call to one server; "round_robin" keeps a
+  // connection to each and sends each call, and each new stream, to the next ready one. A
+  // stream stays on the server it started on.
+  std::string lb = "pick_first";
 };
+
+// The policies ClientOptions::lb accepts.
+inline constexpr absl::string_view kLbPolicies[] = {"pick_first", "round_robin"};
+
+// The channel's service config for `lb`: {"loadBalancingConfig":[{"round_robin":{}}]}.
+// Errors: kInvalidArgument naming the policies accepted.
+absl::StatusOr<std::string> LbServiceConfig(absl::string_view lb);
 
 class OrientClient {
  public:
-  // Returns a client for `target` ("127.0.0.1:50051", "dns:///host:50051", "unix:/path"),
-  // over an insecure channel. Does not connect yet: a server that is down shows as
-  // kUnavailable on the first call. Errors: kInvalidArgument for an empty target.
+  // Returns a client for `target` ("127.0.0.1:50051", "dns:///host:50051", "unix:/path", or
+  // several servers, "ipv4:10.0.0.1:50051,10.0.0.2:50051"), over an insecure channel balanced
+  // by options.lb. Does not connect yet: a server that is down shows as kUnavailable on the
+  // first call. Errors: kInvalidArgument for an empty target or an unknown lb.
   static absl::StatusOr<OrientClient> Create(absl::string_view target,
                                              const ClientOptions& options = {});
 

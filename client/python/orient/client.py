@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import collections
 import functools
+import json
 import pathlib
 import threading
 from typing import Any, Deque, Iterable, Iterator, List, Optional, Tuple, Type, Union
@@ -41,12 +42,19 @@ __all__ = ["Client"]
 
 _HEALTH_CHECK = "/grpc.health.v1.Health/Check"
 
+# gRPC's client-side load-balancing policies a Client can ask for (docs/deploy.md).
+LB_POLICIES = ("pick_first", "round_robin")
+
 
 class Client:
-    """A connection to one orientd server.
+    """A connection to an orientd server, or to several.
 
-    ``target`` is ``"HOST:PORT"`` (or any gRPC target, e.g. ``"dns:///orient:50051"``), reached
-    over an insecure channel. ``timeout`` is the deadline in seconds of each unary call
+    ``target`` is ``"HOST:PORT"`` (or any gRPC target, e.g. ``"dns:///orient:50051"``, or a
+    list of addresses, ``"ipv4:10.0.0.1:50051,10.0.0.2:50051"``), reached over an insecure
+    channel. ``lb`` is gRPC's load-balancing policy over the addresses the target resolves to:
+    ``"pick_first"`` (gRPC's default: one server for every call) or ``"round_robin"`` (a
+    connection to each; every call and every new stream goes to the next ready one, and a
+    server that goes away is skipped). A stream stays on the server it started on. ``timeout`` is the deadline in seconds of each unary call
     (:meth:`convert` chunk, :meth:`describe`, :meth:`health`); None means no deadline.
     :meth:`convert` sends at most ``batch_size`` samples per call.
 
@@ -61,10 +69,14 @@ class Client:
         timeout: Optional[float] = None,
         batch_size: int = 4096,
         max_message_bytes: int = 16 << 20,
+        lb: str = "pick_first",
     ) -> None:
         if batch_size < 1:
             raise invalid_argument(f"batch_size={batch_size} must be at least 1")
+        if lb not in LB_POLICIES:
+            raise invalid_argument(f"lb={lb!r} is not one of {', '.join(map(repr, LB_POLICIES))}")
         self._target = target
+        self._lb = lb
         self._timeout = timeout
         self._batch_size = batch_size
         self._channel = grpc.insecure_channel(
@@ -72,6 +84,7 @@ class Client:
             options=[
                 ("grpc.max_send_message_length", max_message_bytes),
                 ("grpc.max_receive_message_length", max_message_bytes),
+                ("grpc.service_config", json.dumps({"loadBalancingConfig": [{lb: {}}]})),
             ],
         )
         self._stub = orient_service_pb2_grpc.OrientServiceStub(self._channel)
@@ -95,7 +108,7 @@ class Client:
         self.close()
 
     def __repr__(self) -> str:
-        return f"orient.Client({self._target!r}, timeout={self._timeout!r})"
+        return f"orient.Client({self._target!r}, timeout={self._timeout!r}, lb={self._lb!r})"
 
     # Unary calls ---------------------------------------------------------------------------
 
