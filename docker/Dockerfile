@@ -58,7 +58,8 @@ RUN groupadd --system --gid 10001 orient \
       --shell /usr/sbin/nologin orient
 COPY --from=build /src/build/bin/orientd /src/build/bin/orient /usr/local/bin/
 USER 10001:10001
-EXPOSE 50051
+# gRPC, and Prometheus metrics (GET /metrics, --metrics_listen).
+EXPOSE 50051 9464
 # gRPC health through the CLI: exit 0 only when orientd answers SERVING (NOT_SERVING during a
 # graceful shutdown, so the container turns unhealthy while it drains).
 HEALTHCHECK --interval=10s --timeout=5s --start-period=5s --retries=3 \
@@ -67,4 +68,4 @@ HEALTHCHECK --interval=10s --timeout=5s --start-period=5s --retries=3 \
 # streams served for --shutdown_grace (default 10s), exit 0. `docker stop -t 20` leaves room.
 STOPSIGNAL SIGTERM
 ENTRYPOINT ["orientd"]
-CMD ["--listen=0.0.0.0:50051"]
+CMD ["--listen=0.0.0.0:50051", "--metrics_listen=0.0.0.0:9464"]

@@ -5,7 +5,8 @@
 #
 # The sample waits for orientd's health check (gRPC health through `orient health`, declared in
 # docker/Dockerfile), streams 30 s of a Unity head-tracking path through it and exits.
-# orientd stays up, published on the host's loopback only (no TLS or auth yet: issue 7).
+# orientd stays up, published on the host's loopback only (no TLS or auth yet: issue 7), with
+# its Prometheus metrics on 127.0.0.1:9464/metrics.
 name: orient
 
 services:
@@ -15,9 +16,10 @@ services:
       context: ..
       dockerfile: docker/Dockerfile
       target: orientd
-    command: ["--listen=0.0.0.0:50051", "--shutdown_grace=10s"]
+    command: ["--listen=0.0.0.0:50051", "--metrics_listen=0.0.0.0:9464", "--shutdown_grace=10s"]
     ports:
       - "127.0.0.1:50051:50051"
+      - "127.0.0.1:9464:9464"     # curl http://127.0.0.1:9464/metrics
     # Room for the graceful shutdown: --shutdown_grace plus orientd's 5 s backstop.
     stop_grace_period: 20s
     read_only: true

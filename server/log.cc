@@ -91,7 +91,8 @@ LogEvent& LogEvent::Add(absl::string_view key, bool value) {
 }
 
 LogEvent& LogEvent::AddSeconds(absl::string_view key, absl::Duration value) {
-  absl::StrAppend(&line_, " ", key, "=", absl::StrFormat("%.6f", absl::ToDoubleSeconds(value)));
+  // Six significant digits: microseconds for a short call, "10" for a 10 s grace.
+  absl::StrAppend(&line_, " ", key, "=", absl::ToDoubleSeconds(value));
   return *this;
 }
 

@@ -5,8 +5,9 @@
 //   orientd listening on 127.0.0.1:50051        (stdout; logs go to stderr)
 //   orientd metrics on 127.0.0.1:9464           (the next line, with --metrics_listen)
 //
-// SIGINT / SIGTERM: graceful shutdown. Health turns NOT_SERVING and no new call is accepted;
-// open streams go on being answered until their clients close them or --shutdown_grace passes;
+// SIGINT / SIGTERM: graceful shutdown. Health turns NOT_SERVING; for --shutdown_delay new
+// calls are still accepted (clients watching health move away meanwhile), then no new call is
+// accepted; open streams go on being answered until their clients close them or --shutdown_grace passes;
 // then each remaining stream answers what it has read and ends with UNAVAILABLE, and orientd
 // exits 0. A second signal exits at once (status 1).
 #include <pthread.h>
@@ -47,6 +48,10 @@ ABSL_FLAG(std::string, metrics_listen, "",
           "Serve Prometheus metrics over HTTP at http://IPV4:PORT/metrics, e.g. 127.0.0.1:9464 "
           "(0.0.0.0:9464 in a container). Empty: off. Port 0 picks a free port; the chosen "
           "address is printed on stdout after the gRPC one.");
+ABSL_FLAG(absl::Duration, shutdown_delay, absl::ZeroDuration(),
+          "On SIGINT/SIGTERM, how long new calls are still accepted after health turns "
+          "NOT_SERVING, so that clients balancing with health checks (orient --lb=round_robin) "
+          "stop picking this server before it refuses calls. Part of --shutdown_grace.");
 ABSL_FLAG(absl::Duration, shutdown_grace, absl::Seconds(10),
           "On SIGINT/SIGTERM, how long open streams are still served before they are ended "
           "with UNAVAILABLE.");
@@ -99,6 +104,11 @@ int main(int argc, char** argv) {
   if (workers == 0) workers = std::max(1u, std::thread::hardware_concurrency());
   if (grace < absl::ZeroDuration()) {
     std::fprintf(stderr, "orientd: --shutdown_grace must not be negative\n");
+    return 2;
+  }
+  const absl::Duration delay = absl::GetFlag(FLAGS_shutdown_delay);
+  if (delay < absl::ZeroDuration() || delay > grace) {
+    std::fprintf(stderr, "orientd: --shutdown_delay must be in [0, --shutdown_grace]\n");
     return 2;
   }
 
@@ -163,6 +173,7 @@ int main(int argc, char** argv) {
   orient::server::LogEvent("shutdown_start")
       .Add("signal", SignalName(sig))
       .Add("open_streams", service.open_streams())
+      .AddSeconds("delay_s", delay)
       .AddSeconds("grace_s", grace)
       .Log();
   std::thread([signals] {
@@ -175,6 +186,9 @@ int main(int argc, char** argv) {
   }).detach();
 
   health->SetServingStatus(false);
+  // Health watchers (clients' round_robin) learn NOT_SERVING and stop picking this server;
+  // calls that still arrive meanwhile are served, not refused.
+  absl::SleepFor(delay);
   // Stops accepting calls and waits for those in flight; past the hard deadline it cancels
   // them (a backstop: the streams are ended cleanly below before that).
   std::thread shutdown([&server, grace_end] {

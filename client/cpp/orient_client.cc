@@ -38,8 +38,13 @@ OrientClient::OrientClient(std::shared_ptr<grpc::Channel> channel, const ClientO
       options_(options) {}
 
 absl::StatusOr<std::string> LbServiceConfig(absl::string_view lb) {
-  for (absl::string_view policy : kLbPolicies) {
-    if (lb == policy) return absl::StrCat(R"({"loadBalancingConfig":[{")", lb, R"(":{}}]})");
+  if (lb == "pick_first") return std::string(R"({"loadBalancingConfig":[{"pick_first":{}}]})");
+  if (lb == "round_robin") {
+    // Health checks too: a server shutting down turns NOT_SERVING first, and round_robin
+    // stops picking it before it refuses calls (orientd --shutdown_delay).
+    return std::string(
+        R"({"loadBalancingConfig":[{"round_robin":{}}],)"
+        R"("healthCheckConfig":{"serviceName":"orient.v1.OrientService"}})");
   }
   return absl::InvalidArgumentError(absl::StrCat(
       "load-balancing policy '", lb, "' is not one of ", absl::StrJoin(kLbPolicies, ", ")));

@@ -42,16 +42,17 @@ struct ClientOptions {
   int64_t max_message_bytes = 16 << 20;
   // gRPC's load-balancing policy over the addresses the target resolves to (kLbPolicies):
   // "pick_first", gRPC's default, sends every call to one server; "round_robin" keeps a
-  // connection to each and sends each call, and each new stream, to the next ready one. A
-  // stream stays on the server it started on.
+  // connection to each and sends each call, and each new stream, to the next ready one that
+  // reports SERVING (gRPC health of orient.v1.OrientService, watched by the channel). A stream
+  // stays on the server it started on.
   std::string lb = "pick_first";
 };
 
 // The policies ClientOptions::lb accepts.
 inline constexpr absl::string_view kLbPolicies[] = {"pick_first", "round_robin"};
 
-// The channel's service config for `lb`: {"loadBalancingConfig":[{"round_robin":{}}]}.
-// Errors: kInvalidArgument naming the policies accepted.
+// The channel's service config for `lb`: {"loadBalancingConfig":[{"round_robin":{}}], ...},
+// with a healthCheckConfig for round_robin. Errors: kInvalidArgument naming the policies.
 absl::StatusOr<std::string> LbServiceConfig(absl::string_view lb);
 
 class OrientClient {

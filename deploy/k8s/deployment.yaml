@@ -22,6 +22,12 @@ spec:
     metadata:
       labels:
         app.kubernetes.io/name: orientd
+      # For a Prometheus that discovers pods by annotation (the common kubernetes-pods scrape
+      # job); with the Prometheus Operator, use a PodMonitor on the `metrics` port instead.
+      annotations:
+        prometheus.io/scrape: "true"
+        prometheus.io/port: "9464"
+        prometheus.io/path: /metrics
     spec:
       # SIGTERM starts orientd's graceful shutdown: health NOT_SERVING, no new calls, open
       # streams served for --shutdown_grace (10s), then ended with UNAVAILABLE; exit 0. orientd's
@@ -51,6 +57,8 @@ spec:
           imagePullPolicy: IfNotPresent
           args:
             - --listen=0.0.0.0:50051
+            # Prometheus metrics, GET /metrics (docs/deploy.md lists them).
+            - --metrics_listen=0.0.0.0:9464
             - --shutdown_grace=10s
             # One conversion thread per CPU of the limit: orientd's default (0 = one per CPU)
             # would count the node's CPUs, not the container's.
@@ -70,6 +78,9 @@ spec:
           ports:
             - name: grpc
               containerPort: 50051
+              protocol: TCP
+            - name: metrics
+              containerPort: 9464
               protocol: TCP
           # Kubernetes' native gRPC probes (grpc.health.v1, Kubernetes >= 1.24 beta, GA 1.27),
           # served by orientd itself; no probe binary is needed in the image.

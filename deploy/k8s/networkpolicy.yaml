@@ -1,7 +1,9 @@
 # orientd accepts gRPC on 50051 only from pods labelled orient-client: "true" in this
-# namespace, and opens no connection of its own (no egress at all). Needs a CNI that enforces
+# namespace, its metrics on 9464 only from Prometheus (pods labelled
+# app.kubernetes.io/name: prometheus in the namespace `monitoring`; change both to match your
+# Prometheus), and opens no connection of its own (no egress at all). Needs a CNI that enforces
 # NetworkPolicy (Calico, Cilium, ...). The kubelet's probes come from the node, which common
-# CNIs allow. When metrics land (--metrics_listen, issue 8) add an ingress rule for the scraper.
+# CNIs allow.
 apiVersion: networking.k8s.io/v1
 kind: NetworkPolicy
 metadata:
@@ -22,4 +24,14 @@ spec:
       ports:
         - protocol: TCP
           port: 50051
+    - from:
+        - namespaceSelector:
+            matchLabels:
+              kubernetes.io/metadata.name: monitoring
+          podSelector:
+            matchLabels:
+              app.kubernetes.io/name: prometheus
+      ports:
+        - protocol: TCP
+          port: 9464
   egress: []

@@ -18,3 +18,8 @@ spec:
       targetPort: grpc
       protocol: TCP
       appProtocol: kubernetes.io/h2c
+    # For a ServiceMonitor (Prometheus Operator); clients use only grpc.
+    - name: metrics
+      port: 9464
+      targetPort: metrics
+      protocol: TCP

@@ -29,6 +29,7 @@ endfunction()
 
 orient_client_test(cli_test)
 orient_client_test(library_test)
+orient_client_test(load_balancing_test)
 orient_client_test(loss_test)
 orient_client_test(csv_test)
 orient_client_test(time_column_test)

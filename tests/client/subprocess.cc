@@ -9,10 +9,12 @@
 
 #include <cerrno>
 #include <cstring>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
 #include "absl/time/clock.h"
 
@@ -135,6 +137,11 @@ absl::StatusOr<std::unique_ptr<Orientd>> Orientd::Start(const std::vector<std::s
   close(out[1]);
   SetNonBlocking(out[0]);
   const absl::Time deadline = absl::Now() + timeout;
+  // With --metrics_listen, a second line gives the metrics address.
+  bool metrics = false;
+  for (const std::string& f : flags) {
+    if (absl::StartsWith(f, "--metrics_listen=") && f != "--metrics_listen=") metrics = true;
+  }
   std::string text;
   char buffer[256];
   while (absl::Now() < deadline) {
@@ -142,12 +149,18 @@ absl::StatusOr<std::unique_ptr<Orientd>> Orientd::Start(const std::vector<std::s
     poll(&fd, 1, 50);
     const ssize_t n = read(out[0], buffer, sizeof(buffer));
     if (n > 0) text.append(buffer, n);
-    const size_t newline = text.find('\n');
-    if (newline != std::string::npos) {
-      absl::string_view line(text.data(), newline);
-      if (absl::ConsumePrefix(&line, "orientd listening on ")) {
+    std::vector<absl::string_view> lines = absl::StrSplit(text, '\n');
+    // Complete lines only: the last piece is what follows the last newline.
+    lines.pop_back();
+    if (lines.size() >= (metrics ? 2u : 1u)) {
+      absl::string_view line = lines[0];
+      absl::string_view metrics_line = metrics ? lines[1] : "";
+      if (absl::ConsumePrefix(&line, "orientd listening on ") &&
+          (!metrics || absl::ConsumePrefix(&metrics_line, "orientd metrics on "))) {
         close(out[0]);  // orientd prints nothing more on stdout
-        return std::unique_ptr<Orientd>(new Orientd(pid, std::string(line)));
+        auto server = std::unique_ptr<Orientd>(new Orientd(pid, std::string(line)));
+        server->metrics_address_ = std::string(metrics_line);
+        return server;
       }
       break;
     }

@@ -44,7 +44,7 @@ ProcessResult RunProcess(const std::vector<std::string>& argv, const std::string
 class Orientd {
  public:
   // Starts kOrientdPath with --listen=127.0.0.1:0 and `flags`, and waits (up to `timeout`) for
-  // the address it prints on stdout.
+  // the address it prints on stdout (and, when `flags` has --metrics_listen, the metrics one).
   static absl::StatusOr<std::unique_ptr<Orientd>> Start(const std::vector<std::string>& flags = {},
                                                         absl::Duration timeout = absl::Seconds(20));
   ~Orientd();
@@ -53,11 +53,15 @@ class Orientd {
 
   // "127.0.0.1:PORT".
   const std::string& address() const { return address_; }
+  // "127.0.0.1:PORT" of GET /metrics, or "" without --metrics_listen.
+  const std::string& metrics_address() const { return metrics_address_; }
+  pid_t pid() const { return pid_; }
 
  private:
   Orientd(pid_t pid, std::string address) : pid_(pid), address_(std::move(address)) {}
   pid_t pid_;
   std::string address_;
+  std::string metrics_address_;
 };
 
 }  // namespace orient::client_testing

@@ -19,6 +19,7 @@ import shlex
 import signal
 import subprocess
 import time
+import urllib.request
 from typing import Dict, Iterable, List, Optional, Set, Tuple
 
 import pytest
@@ -294,10 +295,14 @@ def helpfull_flags(binary: str, *args: str) -> Set[str]:
 
 
 class Orientd:
-    """The real orientd with the given args; --listen moved to a free loopback port."""
+    """The real orientd with the given args; --listen and --metrics_listen (when given) moved to
+    free loopback ports, so that tests never take the real ports."""
 
     def __init__(self, args: List[str], timeout: float = 20.0) -> None:
-        args = [a for a in args if not a.startswith("--listen=")] + ["--listen=127.0.0.1:0"]
+        metrics = any(a.startswith("--metrics_listen=") and a != "--metrics_listen=" for a in args)
+        args = [a for a in args
+                if not a.startswith("--listen=") and not a.startswith("--metrics_listen=")]
+        args += ["--listen=127.0.0.1:0"] + (["--metrics_listen=127.0.0.1:0"] if metrics else [])
         self.process = subprocess.Popen([ORIENTD, *args], stdout=subprocess.PIPE,
                                         stderr=subprocess.PIPE, stdin=subprocess.DEVNULL,
                                         text=True)
@@ -317,6 +322,19 @@ class Orientd:
             _, err = self.process.communicate()
             raise AssertionError(f"orientd {' '.join(args)} did not start: {line!r} {err}")
         self.address = line[len(prefix):].strip()
+        self.metrics_address: Optional[str] = None
+        if metrics:
+            line = self.process.stdout.readline()  # printed right after the first line
+            prefix = "orientd metrics on "
+            assert line.startswith(prefix), f"orientd printed no metrics address: {line!r}"
+            self.metrics_address = line[len(prefix):].strip()
+
+    def scrape(self, path: str = "/metrics") -> str:
+        """GET http://METRICS_ADDRESS/PATH (no proxy: it is on loopback)."""
+        assert self.metrics_address, "orientd was started without --metrics_listen"
+        opener = urllib.request.build_opener(urllib.request.ProxyHandler({}))
+        with opener.open(f"http://{self.metrics_address}{path}", timeout=10) as response:
+            return response.read().decode()
 
     def terminate(self, timeout: float = 30.0) -> int:
         """SIGTERM, as docker stop and the kubelet send; returns the exit status."""
@@ -355,10 +373,22 @@ def runtime(dockerfile) -> Stage:
 
 
 @pytest.fixture(scope="module")
-def exposed_port(runtime) -> int:
+def exposed_ports(runtime) -> List[int]:
     ports = [p.split("/")[0] for e in runtime.all("EXPOSE") for p in e.rest.split()]
-    assert ports == ["50051"], f"the runtime stage should EXPOSE exactly 50051, not {ports}"
-    return int(ports[0])
+    assert ports == ["50051", "9464"], (
+        f"the runtime stage should EXPOSE 50051 (gRPC) and 9464 (metrics), not {ports}")
+    return [int(p) for p in ports]
+
+
+@pytest.fixture(scope="module")
+def exposed_port(exposed_ports) -> int:
+    """The gRPC port."""
+    return exposed_ports[0]
+
+
+@pytest.fixture(scope="module")
+def metrics_port(exposed_ports) -> int:
+    return exposed_ports[1]
 
 
 @pytest.fixture(scope="module")
@@ -658,7 +688,7 @@ def test_dockerfile_build_stage_configures_from_what_it_copies(stages, tmp_path)
 
 
 def test_runtime_image_runs_orientd_on_the_exposed_port(runtime, exposed_port, image_user,
-                                                        orientd_flags):
+                                                        orientd_flags, metrics_port):
     copied = set()
     for instruction in runtime.all("COPY"):
         source_stage, sources, destination = copy_parts(instruction)
@@ -673,6 +703,13 @@ def test_runtime_image_runs_orientd_on_the_exposed_port(runtime, exposed_port, i
     for arg in cmd:
         assert flag_name(arg) in orientd_flags, f"CMD passes {arg}, unknown to orientd"
     assert flag_value(cmd, "listen") == f"0.0.0.0:{exposed_port}"
+    assert flag_value(cmd, "metrics_listen") == f"0.0.0.0:{metrics_port}"
+    # The image's own command serves metrics.
+    server = Orientd(cmd)
+    try:
+        assert "# TYPE orient_samples_total counter" in server.scrape()
+    finally:
+        assert server.terminate() == 0
     # The run-time user is the one created in the image (and not root: image_user).
     assert any(f"--uid {image_user}" in r.rest for r in runtime.all("RUN"))
 
@@ -757,15 +794,18 @@ def test_compose_builds_the_dockerfiles_stages(compose, stages, k8s):
     assert f"-t {image}" in DOCKERFILE.read_text(), "the Dockerfile's usage names another tag"
 
 
-def test_compose_orientd_ports_and_flags(compose, exposed_port, orientd_flags,
+def test_compose_orientd_ports_and_flags(compose, exposed_port, metrics_port, orientd_flags,
                                          orientd_default_grace_s):
     service = compose["services"]["orientd"]
     command = service["command"]
     for arg in command:
         assert flag_name(arg) in orientd_flags, f"compose passes {arg}, unknown to orientd"
     assert flag_value(command, "listen") == f"0.0.0.0:{exposed_port}"
+    assert flag_value(command, "metrics_listen") == f"0.0.0.0:{metrics_port}"
     published = [str(p).rsplit(":", 1)[-1].split("/")[0] for p in service["ports"]]
-    assert published == [str(exposed_port)], service["ports"]
+    assert published == [str(exposed_port), str(metrics_port)], service["ports"]
+    for port in service["ports"]:
+        assert str(port).startswith("127.0.0.1:"), f"{port}: publish on the host's loopback only"
     grace = flag_value(command, "shutdown_grace")
     grace_s = parse_duration_s(grace) if grace else orientd_default_grace_s
     assert parse_duration_s(service["stop_grace_period"]) >= grace_s + SHUTDOWN_BACKSTOP_S
@@ -797,15 +837,25 @@ def test_k8s_every_manifest_is_applied_or_an_example(k8s):
             "PodDisruptionBudget"} <= set(k8s)
 
 
-def test_k8s_args_are_orientd_flags_and_start_it(container, orientd_flags, exposed_port):
+def test_k8s_args_are_orientd_flags_and_start_it(pod, container, orientd_flags, exposed_port,
+                                                 metrics_port):
     args = container_args(container)
     for arg in args:
         assert flag_name(arg) in orientd_flags, f"the Deployment passes {arg}, unknown to orientd"
     assert flag_value(args, "listen") == f"0.0.0.0:{exposed_port}"
-    ports = [p["containerPort"] for p in container["ports"]]
-    assert ports == [exposed_port]
-    server = Orientd(args)  # the pod's own flags: it starts, and SIGTERM exits 0
-    assert server.terminate() == 0
+    assert flag_value(args, "metrics_listen") == f"0.0.0.0:{metrics_port}"
+    ports = {p["name"]: p["containerPort"] for p in container["ports"]}
+    assert ports == {"grpc": exposed_port, "metrics": metrics_port}
+    # The scrape annotations name the metrics port and the path orientd serves.
+    annotations = pod["metadata"]["annotations"]
+    assert annotations["prometheus.io/scrape"] == "true"
+    assert annotations["prometheus.io/port"] == str(metrics_port)
+    path = annotations["prometheus.io/path"]
+    server = Orientd(args)  # the pod's own flags: it starts, serves metrics, SIGTERM exits 0
+    try:
+        assert "# TYPE orient_active_streams gauge" in server.scrape(path)
+    finally:
+        assert server.terminate() == 0
 
 
 def test_k8s_flag_check_can_fail(orientd_flags):
@@ -899,12 +949,16 @@ def test_k8s_hpa_scales_the_deployment_on_cpu(k8s, container):
     assert "replicas" not in k8s["Deployment"]["spec"], "the HPA owns the replica count"
 
 
-def test_k8s_network_policy_and_pdb_select_the_pods(k8s, pod, exposed_port):
+def test_k8s_network_policy_and_pdb_select_the_pods(k8s, pod, exposed_port, metrics_port):
     labels = pod["metadata"]["labels"]
     policy = k8s["NetworkPolicy"]["spec"]
     assert policy["podSelector"]["matchLabels"].items() <= labels.items()
     ports = [p["port"] for rule in policy["ingress"] for p in rule["ports"]]
-    assert ports == [exposed_port]
+    assert ports == [exposed_port, metrics_port]
+    # The clients reach gRPC only; the metrics port is for the scraper only.
+    grpc_rule, metrics_rule = policy["ingress"]
+    assert grpc_rule["from"] == [{"podSelector": {"matchLabels": {"orient-client": "true"}}}]
+    assert all("namespaceSelector" in peer for peer in metrics_rule["from"])
     pdb = k8s["PodDisruptionBudget"]["spec"]
     assert pdb["selector"]["matchLabels"].items() <= labels.items()
 

@@ -15,7 +15,8 @@ import signal
 import subprocess
 import time
 from concurrent import futures
-from typing import Iterator, List, Optional
+import urllib.request
+from typing import Dict, Iterator, List, Optional
 
 import grpc
 import pytest
@@ -42,6 +43,26 @@ class Orientd:
             text=True,
         )
         deadline = time.monotonic() + timeout
+        prefix = "orientd listening on "
+        line = self._read_line(deadline)
+        if not line.startswith(prefix):
+            self.stop()
+            raise RuntimeError(f"{ORIENTD} did not print its address (got {line!r})")
+        self.address = line[len(prefix):].strip()
+        # With --metrics_listen, the next line is the metrics address.
+        self.metrics_address: Optional[str] = None
+        if any(f.startswith("--metrics_listen=") and f != "--metrics_listen=" for f in flags or []):
+            prefix = "orientd metrics on "
+            # Printed and flushed with the first line, so it is already buffered (select would
+            # not see it): a plain readline.
+            assert self.process.stdout is not None
+            line = self.process.stdout.readline()
+            if not line.startswith(prefix):
+                self.stop()
+                raise RuntimeError(f"{ORIENTD} did not print its metrics address (got {line!r})")
+            self.metrics_address = line[len(prefix):].strip()
+
+    def _read_line(self, deadline: float) -> str:
         line = ""
         assert self.process.stdout is not None
         while time.monotonic() < deadline and not line.endswith("\n"):
@@ -51,11 +72,13 @@ class Orientd:
                 if not chunk:
                     break
                 line += chunk
-        prefix = "orientd listening on "
-        if not line.startswith(prefix):
-            self.stop()
-            raise RuntimeError(f"{ORIENTD} did not print its address (got {line!r})")
-        self.address = line[len(prefix):].strip()
+        return line
+
+    def metrics(self) -> Dict[str, float]:
+        """Scrapes GET /metrics: every sample, by its name and labels as written
+        (``orient_samples_total{method="Convert"}``)."""
+        assert self.metrics_address, "start orientd with --metrics_listen=127.0.0.1:0"
+        return scrape(self.metrics_address)
 
     def stop(self) -> None:
         if self.process.poll() is None:
@@ -67,6 +90,23 @@ class Orientd:
                 self.process.wait(timeout=5)
         if self.process.stdout:
             self.process.stdout.close()
+
+
+def scrape(address: str, timeout: float = 10.0) -> Dict[str, float]:
+    """GET http://ADDRESS/metrics, parsed: {'name{labels}': value}, comments skipped."""
+    # No proxy: the server is on loopback, whatever http_proxy says.
+    opener = urllib.request.build_opener(urllib.request.ProxyHandler({}))
+    with opener.open(f"http://{address}/metrics", timeout=timeout) as response:
+        assert response.status == 200
+        assert response.headers.get("Content-Type", "").startswith("text/plain")
+        text = response.read().decode()
+    samples: Dict[str, float] = {}
+    for line in text.splitlines():
+        if not line or line.startswith("#"):
+            continue
+        key, value = line.rsplit(" ", 1)
+        samples[key] = float(value)
+    return samples
 
 
 @pytest.fixture(scope="session")

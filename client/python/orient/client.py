@@ -53,8 +53,9 @@ class Client:
     list of addresses, ``"ipv4:10.0.0.1:50051,10.0.0.2:50051"``), reached over an insecure
     channel. ``lb`` is gRPC's load-balancing policy over the addresses the target resolves to:
     ``"pick_first"`` (gRPC's default: one server for every call) or ``"round_robin"`` (a
-    connection to each; every call and every new stream goes to the next ready one, and a
-    server that goes away is skipped). A stream stays on the server it started on. ``timeout`` is the deadline in seconds of each unary call
+    connection to each; every call and every new stream goes to the next one that is
+    connected and reports SERVING through gRPC health, so a server shutting down is skipped).
+    A stream stays on the server it started on. ``timeout`` is the deadline in seconds of each unary call
     (:meth:`convert` chunk, :meth:`describe`, :meth:`health`); None means no deadline.
     :meth:`convert` sends at most ``batch_size`` samples per call.
 
@@ -84,7 +85,7 @@ class Client:
             options=[
                 ("grpc.max_send_message_length", max_message_bytes),
                 ("grpc.max_receive_message_length", max_message_bytes),
-                ("grpc.service_config", json.dumps({"loadBalancingConfig": [{lb: {}}]})),
+                ("grpc.service_config", _service_config(lb)),
             ],
         )
         self._stub = orient_service_pb2_grpc.OrientServiceStub(self._channel)
@@ -369,6 +370,15 @@ class Client:
             return method(request, timeout=self._timeout)
         except grpc.RpcError as e:
             raise from_rpc_error(e) from None
+
+
+def _service_config(lb: str) -> str:
+    """The channel's service config: the policy, and for round_robin health checks, so that a
+    server shutting down (NOT_SERVING first) stops being picked before it refuses calls."""
+    config: dict = {"loadBalancingConfig": [{lb: {}}]}
+    if lb == "round_robin":
+        config["healthCheckConfig"] = {"serviceName": "orient.v1.OrientService"}
+    return json.dumps(config)
 
 
 def _rpc_errors_raised(call: Any) -> Iterator[Any]:
