@@ -29,8 +29,9 @@ spec:
         prometheus.io/port: "9464"
         prometheus.io/path: /metrics
     spec:
-      # SIGTERM starts orientd's graceful shutdown: health NOT_SERVING, no new calls, open
-      # streams served for --shutdown_grace (10s), then ended with UNAVAILABLE; exit 0. orientd's
+      # SIGTERM starts orientd's graceful shutdown: health NOT_SERVING, new calls still taken for
+      # --shutdown_delay (2s), then none; open streams served until --shutdown_grace (10s, the
+      # delay included) is over, then ended with UNAVAILABLE; exit 0. orientd's
       # own backstop cancels what is left 5 s after that. So: preStop sleep (5) + grace (10) +
       # backstop (5) = 20 s, plus 10 s of margin before the kubelet sends SIGKILL.
       # tests/deploy checks this sum against the args and `orientd --helpfull`.
@@ -60,6 +61,9 @@ spec:
             # Prometheus metrics, GET /metrics (docs/deploy.md lists them).
             - --metrics_listen=0.0.0.0:9464
             - --shutdown_grace=10s
+            # The first 2 s of the grace: NOT_SERVING but still accepting calls, so that
+            # clients balancing with health checks (orient --lb=round_robin) leave first.
+            - --shutdown_delay=2s
             # One conversion thread per CPU of the limit: orientd's default (0 = one per CPU)
             # would count the node's CPUs, not the container's.
             - --worker_threads=$(ORIENT_WORKER_THREADS)
