@@ -7,9 +7,9 @@
 //
 // SIGINT / SIGTERM: graceful shutdown. Health turns NOT_SERVING; for --shutdown_delay new
 // calls are still accepted (clients watching health move away meanwhile), then no new call is
-// accepted; open streams go on being answered until their clients close them or --shutdown_grace passes;
-// then each remaining stream answers what it has read and ends with UNAVAILABLE, and orientd
-// exits 0. A second signal exits at once (status 1).
+// accepted; open streams go on being answered until their clients close them or
+// --shutdown_grace passes; then each remaining stream answers what it has read and ends with
+// UNAVAILABLE, and orientd exits 0. A second signal exits at once (status 1).
 #include <pthread.h>
 #include <signal.h>
 

@@ -35,3 +35,13 @@ add_executable(server_lib_test server_lib_test.cc)
 target_link_libraries(server_lib_test PRIVATE
   orient_server_lib orient_server_testing GTest::gtest_main orient::warnings)
 gtest_discover_tests(server_lib_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS server)
+
+# The logs and the metrics alone (the metrics test reads the registry through prometheus-cpp).
+find_package(prometheus-cpp CONFIG REQUIRED)
+foreach(_unit log_test metrics_test)
+  add_executable(server_${_unit} ${_unit}.cc)
+  target_link_libraries(server_${_unit} PRIVATE
+    orient_server_lib prometheus-cpp::core GTest::gtest GTest::gmock GTest::gtest_main
+    orient::warnings)
+  gtest_discover_tests(server_${_unit} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 LABELS server)
+endforeach()
