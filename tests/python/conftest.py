@@ -16,7 +16,7 @@ import subprocess
 import time
 from concurrent import futures
 import urllib.request
-from typing import Dict, Iterator, List, Optional
+from typing import IO, Dict, Iterator, List, Optional
 
 import grpc
 import pytest
@@ -34,12 +34,15 @@ EXAMPLES = pathlib.Path(
 class Orientd:
     """The real orientd, listening on 127.0.0.1 at a port the kernel picked."""
 
-    def __init__(self, flags: Optional[List[str]] = None, timeout: float = 20.0) -> None:
+    def __init__(self, flags: Optional[List[str]] = None, timeout: float = 20.0,
+                 stderr: Optional[IO[str]] = None) -> None:
+        """``stderr``: a file for the server's logs (default: the test's own stderr)."""
         self.process = subprocess.Popen(
             [ORIENTD, "--listen=127.0.0.1:0", "--worker_threads=2", "--shutdown_grace=2s"]
             + list(flags or []),
             stdout=subprocess.PIPE,
             stdin=subprocess.DEVNULL,
+            stderr=stderr,
             text=True,
         )
         deadline = time.monotonic() + timeout
