@@ -1,7 +1,7 @@
 // Client-side load balancing (ClientOptions::lb, `orient --lb`) against three real orientd on
 // loopback ports: round_robin spreads calls and streams over all three, as each server's own
-// /metrics counters show (scraped over HTTP); pick_first keeps to one; bad policies are refused.
-// The stop-one-server-mid-run case is tests/python/test_load_balancing.py.
+// /metrics counters show (scraped over HTTP); one server stopped mid-run (SIGTERM) loses no
+// call and no sample; pick_first keeps to one; bad policies are refused.
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -9,11 +9,13 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <map>
 #include <memory>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "absl/strings/match.h"
@@ -120,7 +122,10 @@ class LoadBalancingTest : public ::testing::Test {
   void SetUp() override {
     std::vector<std::string> addresses;
     for (int i = 0; i < kServers; ++i) {
-      absl::StatusOr<std::unique_ptr<Orientd>> s = Orientd::Start({"--metrics_listen=127.0.0.1:0"});
+      // --shutdown_delay: on SIGTERM, NOT_SERVING for a second before calls are refused, so that
+      // round_robin (which watches health) has moved away.
+      absl::StatusOr<std::unique_ptr<Orientd>> s =
+          Orientd::Start({"--metrics_listen=127.0.0.1:0", "--shutdown_delay=1s"});
       ASSERT_TRUE(s.ok()) << s.status();
       ASSERT_FALSE((*s)->metrics_address().empty());
       addresses.push_back((*s)->address());
@@ -207,6 +212,69 @@ TEST_F(LoadBalancingTest, RoundRobinSpreadsCallsAndStreamsOverEveryServer) {
   // Between them, the servers counted every sample sent, once.
   EXPECT_EQ(convert_total, kCalls * kSamplesPerCall);
   EXPECT_EQ(stream_total, kStreams * kBatches * kSamplesPerCall);
+}
+
+// One call of kSamplesPerCall random samples, every value checked; "" if all is well.
+std::string ConvertAndCheck(const client::OrientClient& client, std::mt19937_64* rng) {
+  const std::vector<double> q = RandomQuaternions(kSamplesPerCall, rng);
+  absl::StatusOr<v1::ConvertResponse> r = client.Convert("quat", "quat:xyzw", q);
+  if (!r.ok()) return r.status().ToString();
+  const std::vector<double> want = ToXyzw(q);
+  if (r->result().values_size() != static_cast<int>(want.size())) {
+    return absl::StrCat(r->result().values_size(), " values for ", want.size());
+  }
+  for (size_t i = 0; i < want.size(); ++i) {
+    if (std::abs(r->result().values(static_cast<int>(i)) - want[i]) > 1e-12) {
+      return absl::StrCat("value ", i, " differs");
+    }
+  }
+  return "";
+}
+
+TEST_F(LoadBalancingTest, StoppingOneServerMidRunLosesNoCall) {
+  std::unique_ptr<client::OrientClient> client = Client("round_robin");
+  ASSERT_NE(client, nullptr);
+  std::atomic<int> calls{0};
+  std::atomic<bool> stop{false};
+  std::string failure;  // written by the worker, read after join
+  std::thread worker([&] {
+    std::mt19937_64 rng(kSeed);
+    while (!stop.load()) {
+      std::string error = ConvertAndCheck(*client, &rng);
+      if (!error.empty()) {
+        failure = absl::StrCat("call ", calls.load(), ": ", error);
+        return;
+      }
+      ++calls;
+    }
+  });
+  const absl::Time deadline = absl::Now() + absl::Seconds(60);
+  while (calls.load() < 10 && absl::Now() < deadline) absl::SleepFor(absl::Milliseconds(5));
+  // No ASSERT until the worker is joined (a running std::thread must not be destroyed).
+  std::vector<double> before;
+  for (int i = 1; i < kServers; ++i) {
+    absl::StatusOr<std::map<std::string, double>> m = Scrape(servers_[i]->metrics_address());
+    EXPECT_TRUE(m.ok()) << m.status();
+    before.push_back(m.ok() ? Served(*m, "Convert") : -1);
+  }
+  EXPECT_EQ(servers_[0]->Stop(), 0);  // SIGTERM, exit 0, while the calls go on
+  const int at_exit = calls.load();
+  while (calls.load() < at_exit + 30 && absl::Now() < deadline && failure.empty()) {
+    absl::SleepFor(absl::Milliseconds(5));
+  }
+  stop = true;
+  worker.join();
+  ASSERT_EQ(failure, "") << "a call failed while a server stopped";
+  ASSERT_GE(calls.load(), at_exit + 30);
+  // Both survivors served after the stop, between them at least every call made after it.
+  double gained = 0;
+  for (int i = 1; i < kServers; ++i) {
+    absl::StatusOr<std::map<std::string, double>> m = Scrape(servers_[i]->metrics_address());
+    ASSERT_TRUE(m.ok()) << m.status();
+    EXPECT_GT(Served(*m, "Convert"), before[i - 1]) << "server " << i;
+    gained += Served(*m, "Convert") - before[i - 1];
+  }
+  EXPECT_GE(gained, 30.0 * kSamplesPerCall);
 }
 
 TEST_F(LoadBalancingTest, PickFirstKeepsEveryCallOnOneServer) {

@@ -173,7 +173,16 @@ absl::StatusOr<std::unique_ptr<Orientd>> Orientd::Start(const std::vector<std::s
       absl::StrCat("orientd (", kOrientdPath, ") did not print its address; stdout: '", text, "'"));
 }
 
+int Orientd::Stop(absl::Duration timeout) {
+  if (stopped_) return exit_code_;
+  stopped_ = true;
+  kill(pid_, SIGTERM);
+  exit_code_ = Reap(pid_, timeout, nullptr);  // killed at the deadline: -1
+  return exit_code_;
+}
+
 Orientd::~Orientd() {
+  if (stopped_) return;
   kill(pid_, SIGTERM);
   if (Reap(pid_, absl::Seconds(15), nullptr) < 0) {
     kill(pid_, SIGKILL);

@@ -57,11 +57,17 @@ class Orientd {
   const std::string& metrics_address() const { return metrics_address_; }
   pid_t pid() const { return pid_; }
 
+  // SIGTERM, then waits up to `timeout` for the exit; returns the exit status (-1 if it had to
+  // be killed). Once stopped, the destructor does nothing.
+  int Stop(absl::Duration timeout = absl::Seconds(30));
+
  private:
   Orientd(pid_t pid, std::string address) : pid_(pid), address_(std::move(address)) {}
   pid_t pid_;
   std::string address_;
   std::string metrics_address_;
+  bool stopped_ = false;
+  int exit_code_ = -1;
 };
 
 }  // namespace orient::client_testing
