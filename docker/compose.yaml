@@ -6,7 +6,8 @@
 # The sample waits for orientd's health check (gRPC health through `orient health`, declared in
 # docker/Dockerfile), streams 30 s of a Unity head-tracking path through it and exits.
 # orientd stays up, published on the host's loopback only (plaintext, no token: see
-# docs/reliability.md "Security" to turn TLS and tokens on).
+# docs/reliability.md "Security" to turn TLS and tokens on), with its Prometheus metrics on
+# 127.0.0.1:9464/metrics.
 name: orient
 
 services:
@@ -16,9 +17,10 @@ services:
       context: ..
       dockerfile: docker/Dockerfile
       target: orientd
-    command: ["--listen=0.0.0.0:50051", "--shutdown_grace=10s"]
+    command: ["--listen=0.0.0.0:50051", "--metrics_listen=0.0.0.0:9464", "--shutdown_grace=10s"]
     ports:
       - "127.0.0.1:50051:50051"
+      - "127.0.0.1:9464:9464"     # curl http://127.0.0.1:9464/metrics
     # Room for the graceful shutdown: --shutdown_grace plus orientd's 5 s backstop.
     stop_grace_period: 20s
     read_only: true

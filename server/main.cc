@@ -3,14 +3,16 @@
 //
 //   build/bin/orientd --listen=127.0.0.1:50051
 //   orientd listening on 127.0.0.1:50051        (stdout; logs go to stderr)
+//   orientd metrics on 127.0.0.1:9464           (the next line, with --metrics_listen)
 //
 // Security (--tls_cert, --tls_key, --tls_client_ca, --auth_token_file) is server/security.h;
 // all of it is off by default, and plaintext off loopback logs a loud warning.
 //
-// SIGINT / SIGTERM: graceful shutdown. Health turns NOT_SERVING and no new call is accepted;
-// open streams go on being answered until their clients close them or --shutdown_grace passes;
-// then each remaining stream answers what it has read and ends with UNAVAILABLE, and orientd
-// exits 0. A second signal exits at once (status 1).
+// SIGINT / SIGTERM: graceful shutdown. Health turns NOT_SERVING; for --shutdown_delay new
+// calls are still accepted (clients watching health move away meanwhile), then no new call is
+// accepted; open streams go on being answered until their clients close them or
+// --shutdown_grace passes; then each remaining stream answers what it has read and ends with
+// UNAVAILABLE, and orientd exits 0. A second signal exits at once (status 1).
 #include <pthread.h>
 #include <signal.h>
 
@@ -36,6 +38,7 @@
 #include "server/limits_flags.h"
 #include "server/log.h"
 #include "server/malloc_tuning.h"
+#include "server/metrics.h"
 #include "server/orient_service.h"
 #include "server/security.h"
 #include "server/service_options.h"
@@ -51,6 +54,14 @@ ABSL_FLAG(int, worker_threads, 0, "Threads converting batches; 0 means one per C
 ABSL_FLAG(bool, tune_malloc, true,
           "Keep large message buffers in the heap for reuse (glibc mmap and trim thresholds "
           "fixed; see server/malloc_tuning.h). false keeps glibc's defaults.");
+ABSL_FLAG(std::string, metrics_listen, "",
+          "Serve Prometheus metrics over HTTP at http://IPV4:PORT/metrics, e.g. 127.0.0.1:9464 "
+          "(0.0.0.0:9464 in a container). Empty: off. Port 0 picks a free port; the chosen "
+          "address is printed on stdout after the gRPC one.");
+ABSL_FLAG(absl::Duration, shutdown_delay, absl::ZeroDuration(),
+          "On SIGINT/SIGTERM, how long new calls are still accepted after health turns "
+          "NOT_SERVING, so that clients balancing with health checks (orient --lb=round_robin) "
+          "stop picking this server before it refuses calls. Part of --shutdown_grace.");
 ABSL_FLAG(absl::Duration, shutdown_grace, absl::Seconds(10),
           "On SIGINT/SIGTERM, how long open streams are still served before they are ended "
           "with UNAVAILABLE.");
@@ -91,7 +102,9 @@ int main(int argc, char** argv) {
   absl::SetProgramUsageMessage("The Orient orientation-conversion gRPC server.");
   absl::ParseCommandLine(argc, argv);
   if (absl::GetFlag(FLAGS_tune_malloc) && !orient::server::TuneMallocForMessages()) {
-    orient::server::Log("warning: glibc refused the malloc settings; its defaults stay");
+    orient::server::LogEvent("malloc_tuning_refused", orient::server::LogLevel::kWarning)
+        .Add("note", "glibc refused the settings; its defaults stay")
+        .Log();
   }
 
   orient::server::ServiceOptions options;
@@ -138,12 +151,20 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "orientd: --shutdown_grace must not be negative\n");
     return 2;
   }
+  const absl::Duration delay = absl::GetFlag(FLAGS_shutdown_delay);
+  if (delay < absl::ZeroDuration() || delay > grace) {
+    std::fprintf(stderr, "orientd: --shutdown_delay must be in [0, --shutdown_grace]\n");
+    return 2;
+  }
 
   // The largest result: a full batch of matrices (9 doubles a sample) and a gimbal flag.
   if (static_cast<int64_t>(options.max_batch) * (9 * 8 + 1) > options.max_message_bytes) {
-    orient::server::Log("warning: a full batch of %d matrices would exceed --max_message_bytes=%d;"
-                        " such batches get RESOURCE_EXHAUSTED",
-                        options.max_batch, options.max_message_bytes);
+    orient::server::LogEvent("config_warning", orient::server::LogLevel::kWarning)
+        .Add("msg", "a full batch of matrices would exceed --max_message_bytes; such batches "
+                    "get RESOURCE_EXHAUSTED")
+        .Add("max_batch", options.max_batch)
+        .Add("max_message_bytes", options.max_message_bytes)
+        .Log();
   }
 
   orient::server::OrientService service(options, workers);
@@ -152,7 +173,9 @@ int main(int argc, char** argv) {
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   int port = 0;
-  orient::server::Log("%s", orient::server::RaiseOpenFileLimit(limits.open_files));
+  orient::server::LogEvent("open_files")
+      .Add("result", orient::server::RaiseOpenFileLimit(limits.open_files))
+      .Log();
   grpc::ServerBuilder builder;
   orient::server::ApplyLimits(limits, &builder);
   builder.AddListeningPort(listen, security->credentials, &port)
@@ -170,34 +193,62 @@ int main(int argc, char** argv) {
   health->SetServingStatus(true);
   health->SetServingStatus(orient::v1::OrientService::service_full_name(), true);
 
+  std::unique_ptr<orient::server::MetricsServer> metrics;
+  const std::string metrics_listen = absl::GetFlag(FLAGS_metrics_listen);
+  if (!metrics_listen.empty()) {
+    absl::StatusOr<std::unique_ptr<orient::server::MetricsServer>> started =
+        orient::server::MetricsServer::Start(metrics_listen, service.metrics());
+    if (!started.ok()) {
+      std::fprintf(stderr, "orientd: %s\n", std::string(started.status().message()).c_str());
+      server->Shutdown();
+      return started.status().code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
+    }
+    metrics = *std::move(started);
+  }
+
   const std::string address = BoundAddress(listen, port);
   std::unique_ptr<orient::server::ListenerWatch> watch =
       orient::server::ListenerWatchFromFlags(listen.substr(0, listen.rfind(':')), port);
   if (watch != nullptr) watch->Start();
   std::printf("orientd listening on %s\n", address.c_str());
+  if (metrics != nullptr) std::printf("orientd metrics on %s\n", metrics->address().c_str());
   std::fflush(stdout);
-  orient::server::Log("serving on %s (max_batch=%d max_message_bytes=%d worker_threads=%d "
-                      "shutdown_grace=%s max_streams=%d stream_idle_timeout=%s %s)",
-                      address, options.max_batch, options.max_message_bytes, workers,
-                      absl::FormatDuration(grace), options.max_streams,
-                      absl::FormatDuration(options.stream_idle_timeout),
-                      orient::server::LimitsText(limits));
+  orient::server::LogEvent("serving")
+      .Add("address", address)
+      .Add("metrics", metrics != nullptr ? metrics->address() : "off")
+      .Add("max_batch", options.max_batch)
+      .Add("max_message_bytes", options.max_message_bytes)
+      .Add("worker_threads", workers)
+      .AddSeconds("shutdown_grace_s", grace)
+      .Add("max_streams", options.max_streams)
+      .AddSeconds("stream_idle_timeout_s", options.stream_idle_timeout)
+      .Add("limits", orient::server::LimitsText(limits))
+      .Log();
   orient::server::LogSecurity(address, security_flags, *security);
 
   int sig = 0;
   sigwait(&signals, &sig);
   const absl::Time grace_end = absl::Now() + grace;
-  orient::server::Log("%s: shutting down; open streams are served for up to %s",
-                      SignalName(sig), absl::FormatDuration(grace));
+  orient::server::LogEvent("shutdown_start")
+      .Add("signal", SignalName(sig))
+      .Add("open_streams", service.open_streams())
+      .AddSeconds("delay_s", delay)
+      .AddSeconds("grace_s", grace)
+      .Log();
   std::thread([signals] {
     int again = 0;
     sigwait(&signals, &again);
-    orient::server::Log("%s again: exiting now", SignalName(again));
+    orient::server::LogEvent("shutdown_forced", orient::server::LogLevel::kWarning)
+        .Add("signal", SignalName(again))
+        .Log();
     std::_Exit(1);
   }).detach();
 
   if (watch != nullptr) watch->Stop();  // Shutdown closes the listener on purpose
   health->SetServingStatus(false);
+  // Health watchers (clients' round_robin) learn NOT_SERVING and stop picking this server;
+  // calls that still arrive meanwhile are served, not refused.
+  absl::SleepFor(delay);
   // Stops accepting calls and waits for those in flight; past the hard deadline it cancels
   // them (a backstop: the streams are ended cleanly below before that).
   std::thread shutdown([&server, grace_end] {
@@ -207,10 +258,13 @@ int main(int argc, char** argv) {
     const int n = service.StopStreams(absl::StatusCode::kUnavailable,
                                       "orientd is shutting down; every request read was "
                                       "answered; reconnect to continue");
-    orient::server::Log("grace over: ending %d open stream(s) with UNAVAILABLE", n);
+    orient::server::LogEvent("grace_over", orient::server::LogLevel::kWarning)
+        .Add("streams_ended", n)
+        .Add("status", "UNAVAILABLE")
+        .Log();
   }
   shutdown.join();
   server->Wait();
-  orient::server::Log("stopped");
+  orient::server::LogEvent("stopped").Log();
   return 0;
 }

@@ -20,9 +20,9 @@
 namespace orient::server {
 namespace {
 
-// The whole of a unary Convert, on a worker thread.
+// The whole of a unary Convert, on a worker thread; an accepted batch is added to `metrics`.
 absl::Status ConvertOnce(const v1::ConvertRequest& request, const ServiceOptions& options,
-                         v1::ConvertResponse* response) {
+                         v1::ConvertResponse* response, Metrics* metrics) {
   absl::StatusOr<Converter> converter = ConverterFromProto(request.from(), request.to());
   if (!converter.ok()) return converter.status();
   FillConversionInfo(*converter, response->mutable_conversion());
@@ -30,6 +30,7 @@ absl::Status ConvertOnce(const v1::ConvertRequest& request, const ServiceOptions
   absl::Status status = batches.Convert(*converter, request.batch(), response->mutable_result());
   if (!status.ok()) return status;
   response->set_source_id(request.source_id());
+  metrics->RecordBatch(Rpc::kConvert, batches.samples(), batches.errors_by_kind());
   return absl::OkStatus();
 }
 
@@ -97,14 +98,18 @@ absl::Status OrientService::Authenticate(grpc::CallbackServerContext* context) c
 grpc::ServerUnaryReactor* OrientService::Convert(grpc::CallbackServerContext* context,
                                                  const v1::ConvertRequest* request,
                                                  v1::ConvertResponse* response) {
+  const absl::Time start = absl::Now();
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   if (absl::Status auth = Authenticate(context); !auth.ok()) {
+    metrics_.RecordRpcEnd(Rpc::kConvert, auth.code(), absl::Now() - start);
     reactor->Finish(ToGrpcStatus(auth));
     return reactor;
   }
   // request, response and reactor live until Finish; the conversion runs off gRPC's threads.
-  workers_.Post([this, request, response, reactor] {
-    reactor->Finish(ToGrpcStatus(ConvertOnce(*request, options_, response)));
+  workers_.Post([this, request, response, reactor, start] {
+    const absl::Status status = ConvertOnce(*request, options_, response, &metrics_);
+    metrics_.RecordRpcEnd(Rpc::kConvert, status.code(), absl::Now() - start);
+    reactor->Finish(ToGrpcStatus(status));
   });
   return reactor;
 }
@@ -115,18 +120,21 @@ OrientService::ConvertStream(grpc::CallbackServerContext* context) {
     return new RejectedStream(ToGrpcStatus(auth));  // deletes itself in OnDone
   }
   // Deletes itself in OnDone.
-  return new ConvertStreamReactor(context, options_, &workers_, &streams_);
+  return new ConvertStreamReactor(context, options_, &workers_, &streams_, &metrics_);
 }
 
 grpc::ServerUnaryReactor* OrientService::Describe(grpc::CallbackServerContext* context,
                                                   const v1::DescribeRequest* /*request*/,
                                                   v1::DescribeResponse* response) {
+  const absl::Time start = absl::Now();
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   if (absl::Status auth = Authenticate(context); !auth.ok()) {
+    metrics_.RecordRpcEnd(Rpc::kDescribe, auth.code(), absl::Now() - start);
     reactor->Finish(ToGrpcStatus(auth));
     return reactor;
   }
   *response = describe_;
+  metrics_.RecordRpcEnd(Rpc::kDescribe, absl::StatusCode::kOk, absl::Now() - start);
   reactor->Finish(grpc::Status::OK);
   return reactor;
 }

@@ -28,6 +28,7 @@
 #include "absl/synchronization/notification.h"
 #include "absl/time/time.h"
 #include "orient/v1/orient_service.grpc.pb.h"
+#include "server/metrics.h"
 #include "server/service_options.h"
 #include "server/stream_registry.h"
 #include "server/token_auth.h"
@@ -59,6 +60,8 @@ class OrientService final : public v1::OrientService::CallbackService {
     return streams_.StopAll(code, message);
   }
   int open_streams() { return streams_.size(); }
+  // The service's counters, for MetricsServer (metrics.h).
+  const Metrics& metrics() const { return metrics_; }
 
   // Requires one of `tokens` on every call from now on (null: none required). Call before the
   // server starts: the handlers read it without a lock.
@@ -70,6 +73,7 @@ class OrientService final : public v1::OrientService::CallbackService {
 
   const ServiceOptions options_;
   const v1::DescribeResponse describe_;  // built once
+  Metrics metrics_;  // before the streams and workers, which record into it until they end
   absl::Notification stop_idle_sweep_;
   std::thread idle_sweep_;  // joined by the destructor, before the members below go
   std::shared_ptr<const TokenAuth> tokens_;  // set before serving; null: no token needed

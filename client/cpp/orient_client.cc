@@ -10,6 +10,8 @@
 #include <utility>
 
 #include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "client/cpp/status.h"
 
 namespace orient::client {
@@ -54,6 +56,19 @@ OrientClient::OrientClient(std::shared_ptr<grpc::Channel> channel, const ClientO
       health_(grpc::health::v1::Health::NewStub(channel_)),
       options_(options) {}
 
+absl::StatusOr<std::string> LbServiceConfig(absl::string_view lb) {
+  if (lb == "pick_first") return std::string(R"({"loadBalancingConfig":[{"pick_first":{}}]})");
+  if (lb == "round_robin") {
+    // Health checks too: a server shutting down turns NOT_SERVING first, and round_robin
+    // stops picking it before it refuses calls (orientd --shutdown_delay).
+    return std::string(
+        R"({"loadBalancingConfig":[{"round_robin":{}}],)"
+        R"("healthCheckConfig":{"serviceName":"orient.v1.OrientService"}})");
+  }
+  return absl::InvalidArgumentError(absl::StrCat(
+      "load-balancing policy '", lb, "' is not one of ", absl::StrJoin(kLbPolicies, ", ")));
+}
+
 absl::StatusOr<OrientClient> OrientClient::Create(absl::string_view target,
                                                   const ClientOptions& options) {
   if (target.empty()) {
@@ -63,7 +78,10 @@ absl::StatusOr<OrientClient> OrientClient::Create(absl::string_view target,
     return absl::InvalidArgumentError(
         "the token must be printable ASCII without spaces or line breaks");
   }
+  absl::StatusOr<std::string> service_config = LbServiceConfig(options.lb);
+  if (!service_config.ok()) return service_config.status();
   grpc::ChannelArguments args;
+  args.SetServiceConfigJSON(*service_config);
   args.SetMaxReceiveMessageSize(ClampToInt(options.max_message_bytes));
   args.SetMaxSendMessageSize(ClampToInt(options.max_message_bytes));
   absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> credentials =

@@ -60,16 +60,30 @@ struct ClientOptions {
   // Non-empty: every call carries "authorization: Bearer TOKEN" (orientd --auth_token_file).
   // Over plaintext the token is readable on the way: use TLS off loopback.
   std::string token;
+  // gRPC's load-balancing policy over the addresses the target resolves to (kLbPolicies):
+  // "pick_first", gRPC's default, sends every call to one server; "round_robin" keeps a
+  // connection to each and sends each call, and each new stream, to the next ready one that
+  // reports SERVING (gRPC health of orient.v1.OrientService, watched by the channel). A stream
+  // stays on the server it started on.
+  std::string lb = "pick_first";
 };
+
+// The policies ClientOptions::lb accepts.
+inline constexpr absl::string_view kLbPolicies[] = {"pick_first", "round_robin"};
+
+// The channel's service config for `lb`: {"loadBalancingConfig":[{"round_robin":{}}], ...},
+// with a healthCheckConfig for round_robin. Errors: kInvalidArgument naming the policies.
+absl::StatusOr<std::string> LbServiceConfig(absl::string_view lb);
 
 class OrientClient {
  public:
-  // Returns a client for `target` ("127.0.0.1:50051", "dns:///host:50051", "unix:/path"),
-  // over TLS when options.tls is set, else plaintext. Does not connect yet: a server that is
-  // down, or a TLS handshake that fails (untrusted server certificate, a client certificate
-  // refused), shows as kUnavailable on the first call. Errors: kInvalidArgument for an empty
-  // target, a client certificate without its key or the reverse, or a token that cannot be a
-  // header value.
+  // Returns a client for `target` ("127.0.0.1:50051", "dns:///host:50051", "unix:/path", or
+  // several servers, "ipv4:10.0.0.1:50051,10.0.0.2:50051"), balanced by options.lb, over TLS
+  // when options.tls is set, else plaintext. Does not connect yet: a server that is down, or a
+  // TLS handshake that fails (untrusted server certificate, a client certificate refused),
+  // shows as kUnavailable on the first call. Errors: kInvalidArgument for an empty target, an
+  // unknown lb, a client certificate without its key or the reverse, or a token that cannot
+  // be a header value.
   static absl::StatusOr<OrientClient> Create(absl::string_view target,
                                              const ClientOptions& options = {});
 

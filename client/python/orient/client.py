@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import collections
 import functools
+import json
 import os
 import pathlib
 import threading
@@ -45,14 +46,22 @@ _HEALTH_CHECK = "/grpc.health.v1.Health/Check"
 #: A PEM file: its path (str or os.PathLike), or its contents as bytes.
 PemSource = Union[str, "os.PathLike[str]", bytes]
 
+# gRPC's client-side load-balancing policies a Client can ask for (docs/deploy.md).
+LB_POLICIES = ("pick_first", "round_robin")
+
 
 class Client:
-    """A connection to one orientd server.
+    """A connection to an orientd server, or to several.
 
-    ``target`` is ``"HOST:PORT"`` (or any gRPC target, e.g. ``"dns:///orient:50051"``).
-    ``timeout`` is the deadline in seconds of each unary call (:meth:`convert` chunk,
-    :meth:`describe`, :meth:`health`); None means no deadline. :meth:`convert` sends at most
-    ``batch_size`` samples per call.
+    ``target`` is ``"HOST:PORT"`` (or any gRPC target, e.g. ``"dns:///orient:50051"``, or a
+    list of addresses, ``"ipv4:10.0.0.1:50051,10.0.0.2:50051"``). ``lb`` is gRPC's
+    load-balancing policy over the addresses the target resolves to: ``"pick_first"`` (gRPC's
+    default: one server for every call) or ``"round_robin"`` (a connection to each; every call
+    and every new stream goes to the next one that is connected and reports SERVING through
+    gRPC health, so a server shutting down is skipped). A stream stays on the server it
+    started on. ``timeout`` is the deadline in seconds of each unary call (:meth:`convert`
+    chunk, :meth:`describe`, :meth:`health`); None means no deadline. :meth:`convert` sends
+    at most ``batch_size`` samples per call.
 
     Security (orientd ``--tls_cert``, ``--tls_client_ca``, ``--auth_token_file``):
 
@@ -83,9 +92,12 @@ class Client:
         tls_key: Optional[PemSource] = None,
         tls_server_name: Optional[str] = None,
         token: Optional[str] = None,
+        lb: str = "pick_first",
     ) -> None:
         if batch_size < 1:
             raise invalid_argument(f"batch_size={batch_size} must be at least 1")
+        if lb not in LB_POLICIES:
+            raise invalid_argument(f"lb={lb!r} is not one of {', '.join(map(repr, LB_POLICIES))}")
         if (tls_cert is None) != (tls_key is None):
             raise invalid_argument(
                 "tls_cert and tls_key go together (a client certificate and its private key)"
@@ -101,11 +113,13 @@ class Client:
                 )
             self._metadata = (("authorization", f"Bearer {token}"),)
         self._target = target
+        self._lb = lb
         self._timeout = timeout
         self._batch_size = batch_size
         options: List[Tuple[str, Any]] = [
             ("grpc.max_send_message_length", max_message_bytes),
             ("grpc.max_receive_message_length", max_message_bytes),
+            ("grpc.service_config", _service_config(lb)),
         ]
         if tls:
             credentials = grpc.ssl_channel_credentials(
@@ -139,7 +153,7 @@ class Client:
         self.close()
 
     def __repr__(self) -> str:
-        return f"orient.Client({self._target!r}, timeout={self._timeout!r})"
+        return f"orient.Client({self._target!r}, timeout={self._timeout!r}, lb={self._lb!r})"
 
     # Unary calls ---------------------------------------------------------------------------
 
@@ -414,6 +428,15 @@ def _pem(source: Optional[PemSource], name: str) -> Optional[bytes]:
     if not data:
         raise invalid_argument(f"{name}={os.fspath(source)!r}: the file is empty")
     return data
+
+
+def _service_config(lb: str) -> str:
+    """The channel's service config: the policy, and for round_robin health checks, so that a
+    server shutting down (NOT_SERVING first) stops being picked before it refuses calls."""
+    config: dict = {"loadBalancingConfig": [{lb: {}}]}
+    if lb == "round_robin":
+        config["healthCheckConfig"] = {"serviceName": "orient.v1.OrientService"}
+    return json.dumps(config)
 
 
 def _rpc_errors_raised(call: Any) -> Iterator[Any]:
