@@ -485,6 +485,9 @@ def test_install_deps_modes_are_subsets_of_one_file():
     assert result.returncode == 2
 
 
+SANITIZER_RUNTIME = re.compile(r"lib(asan|ubsan|tsan|lsan)\.so")
+
+
 def test_runtime_packages_cover_the_binaries_shared_libraries():
     """Every shared library orientd and orient load comes from `install-deps.sh --runtime`
     (directly linked libraries: listed by name; the ones those load: through Debian's
@@ -500,6 +503,10 @@ def test_runtime_packages_cover_the_binaries_shared_libraries():
                                    subprocess.run(["ldd", binary], check=True,
                                                   capture_output=True, text=True).stdout,
                                    re.MULTILINE))
+        if any(SANITIZER_RUNTIME.match(lib) for lib in needed):
+            # make test-sanitize: its binaries link the sanitizer runtimes (and link without
+            # --as-needed), while the image is always built plainly; `make test` checks it.
+            pytest.skip(f"{binary} is a sanitizer build, never shipped in the image")
         for lib in needed:
             assert lib in resolved, f"{binary}: ldd cannot find {lib}"
             owner = dpkg_owner(resolved[lib])
