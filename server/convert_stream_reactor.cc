@@ -54,7 +54,8 @@ ConvertStreamReactor::ConvertStreamReactor(grpc::CallbackServerContext* context,
       id_(registry->NextId()),
       peer_(context->peer()),
       start_(absl::Now()),
-      batches_(options) {
+      batches_(options),
+      inline_limit_(options.inline_samples) {
   admitted_ = registry_->TryAdd(this, options.max_streams);
   if (!admitted_) {
     // Refused before any read: no reaction can run yet, so Finish needs no lock here.
@@ -102,8 +103,13 @@ void ConvertStreamReactor::OnReadDone(bool ok) {
   if (finish.has_value()) {
     Finish(*std::move(finish));
   } else if (ok) {
-    // Hand the CPU work to a worker; this reaction returns at once.
-    workers_->Post([this] { Process(); });
+    // A small batch is converted in this reaction (quicker than any hand-off); a large one
+    // goes to a worker and this reaction returns at once (ServiceOptions::inline_samples).
+    if (IsSmall(request_.batch(), inline_limit_)) {
+      Process();
+    } else {
+      workers_->Post([this] { Process(); });
+    }
   }
 }
 

@@ -5,7 +5,7 @@
 //
 // The pipeline of one stream, one stage at a time per request:
 //
-//   read request ──► convert on a WorkQueue thread ──► queue the response ──► write
+//   read request ──► convert (a WorkQueue thread, or inline if small) ──► queue the response ──► write
 //
 // Ordering: at most one read is outstanding and a read is only started when the previous
 // request's conversion is done, so requests are converted one at a time in arrival order; their
@@ -24,11 +24,13 @@
 // the StreamRegistry from construction until OnDone, which is what lets shutdown reach it.
 //
 // Threads: reactions (OnReadDone, OnWriteDone, OnCancel) run on gRPC threads, possibly
-// concurrently; Process runs on a WorkQueue thread; Stop runs on the thread shutting down. All
+// concurrently; Process runs on a WorkQueue thread, or inside OnReadDone for a batch of at
+// most options.inline_samples; Stop runs on the thread shutting down. All
 // state shared between them is under mu_. Stream operations (StartRead, StartWrite) are started
 // under mu_ (gRPC never runs a reaction inline in the caller, so this cannot deadlock); Finish
 // is called after mu_ is released, as the last thing the calling thread does with the object.
-// No callback ever blocks: conversions run on the WorkQueue, and mu_ only guards bookkeeping.
+// No callback ever blocks: a conversion in a reaction is a small batch's few µs, larger ones
+// run on the WorkQueue, and mu_ only guards bookkeeping.
 //
 // How the stream ends (the status clients see):
 //  - the client half-closes: every response is written, then OK;
@@ -123,6 +125,7 @@ class ConvertStreamReactor final
   std::optional<StreamConverter> stream_;  // set by the first valid request
   StreamOptions stream_options_;           // from the first request
   BatchConverter batches_;
+  const int inline_limit_;  // ServiceOptions::inline_samples
   std::string source_id_;
   std::string from_text_;  // canonical specs in force, for the logs
   std::string to_text_;

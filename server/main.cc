@@ -32,6 +32,7 @@
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "absl/strings/str_cat.h"
+#include "absl/synchronization/mutex.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
 #include "server/limits.h"
@@ -51,6 +52,10 @@ ABSL_FLAG(int, max_batch, orient::server::ServiceOptions().max_batch,
 ABSL_FLAG(int64_t, max_message_bytes, orient::server::ServiceOptions().max_message_bytes,
           "Largest message received or sent, in bytes.");
 ABSL_FLAG(int, worker_threads, 0, "Threads converting batches; 0 means one per CPU.");
+ABSL_FLAG(int, inline_samples, orient::server::ServiceOptions().inline_samples,
+          "Batches of at most this many samples are converted on the gRPC thread that received "
+          "them (cheaper than a hand-off); larger ones on the worker threads. 0: always the "
+          "workers.");
 ABSL_FLAG(bool, tune_malloc, true,
           "Keep large message buffers in the heap for reuse (glibc mmap and trim thresholds "
           "fixed; see server/malloc_tuning.h). false keeps glibc's defaults.");
@@ -101,6 +106,9 @@ int main(int argc, char** argv) {
 
   absl::SetProgramUsageMessage("The Orient orientation-conversion gRPC server.");
   absl::ParseCommandLine(argc, argv);
+  // Debian's Abseil checks every Mutex acquisition for lock-order cycles (a debug aid: a
+  // graph lookup per Lock, seen in profiles of the stream path). Our locks are never nested.
+  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
   if (absl::GetFlag(FLAGS_tune_malloc) && !orient::server::TuneMallocForMessages()) {
     orient::server::LogEvent("malloc_tuning_refused", orient::server::LogLevel::kWarning)
         .Add("note", "glibc refused the settings; its defaults stay")
@@ -110,6 +118,12 @@ int main(int argc, char** argv) {
   orient::server::ServiceOptions options;
   options.max_batch = absl::GetFlag(FLAGS_max_batch);
   options.max_message_bytes = absl::GetFlag(FLAGS_max_message_bytes);
+  options.inline_samples = absl::GetFlag(FLAGS_inline_samples);
+  if (options.inline_samples < 0) {
+    std::fprintf(stderr, "orientd: --inline_samples=%d must be 0 or more\n",
+                 options.inline_samples);
+    return 2;
+  }
   const std::string listen = absl::GetFlag(FLAGS_listen);
   const absl::Duration grace = absl::GetFlag(FLAGS_shutdown_grace);
   int workers = absl::GetFlag(FLAGS_worker_threads);

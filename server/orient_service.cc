@@ -105,12 +105,18 @@ grpc::ServerUnaryReactor* OrientService::Convert(grpc::CallbackServerContext* co
     reactor->Finish(ToGrpcStatus(auth));
     return reactor;
   }
-  // request, response and reactor live until Finish; the conversion runs off gRPC's threads.
-  workers_.Post([this, request, response, reactor, start] {
+  // request, response and reactor live until Finish. A small batch is converted here, a large
+  // one off gRPC's threads (ServiceOptions::inline_samples).
+  auto convert = [this, request, response, reactor, start] {
     const absl::Status status = ConvertOnce(*request, options_, response, &metrics_);
     metrics_.RecordRpcEnd(Rpc::kConvert, status.code(), absl::Now() - start);
     reactor->Finish(ToGrpcStatus(status));
-  });
+  };
+  if (IsSmall(request->batch(), options_.inline_samples)) {
+    convert();
+  } else {
+    workers_.Post(convert);
+  }
   return reactor;
 }
 

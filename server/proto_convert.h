@@ -8,6 +8,7 @@
 #ifndef ORIENT_SERVER_PROTO_CONVERT_H_
 #define ORIENT_SERVER_PROTO_CONVERT_H_
 
+#include <cstdint>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -52,6 +53,13 @@ absl::StatusOr<StreamOptions> StreamOptionsFromProto(const v1::StreamOptions& op
 
 // Fills `summary` (cleared first) with the stream's running totals.
 void FillStreamSummary(const StreamSummary& from, v1::StreamSummary* summary);
+
+// Whether a batch is small enough to convert on the gRPC thread that received it
+// (ServiceOptions::inline_samples): at most inline_samples × 4 values, a quaternion's width
+// (wider samples count for more, as they cost more). 0 samples inline: never.
+inline bool IsSmall(const v1::SampleBatch& batch, int inline_samples) {
+  return inline_samples > 0 && batch.values_size() <= int64_t{4} * inline_samples;
+}
 
 // True if the representation's outputs carry gimbal-lock flags (euler, ypr, rpy).
 bool HasGimbalFlags(Representation r);

@@ -19,6 +19,12 @@ struct ServiceOptions {
   // A stream that makes no progress (no request read, no response written) for this long is
   // ended with DEADLINE_EXCEEDED. Zero: never.
   absl::Duration stream_idle_timeout = absl::Minutes(10);
+  // A batch of at most this many samples is converted on the gRPC thread that received it:
+  // its conversion (about 3 ns a sample) costs less than handing it to a worker thread and
+  // back (tens of µs of wake-ups), which made small batches 2–3× slower than the transport.
+  // Larger batches go to the worker threads, so no gRPC thread is held for long. 0: always
+  // the workers.
+  int inline_samples = 4096;
 };
 
 }  // namespace orient::server
