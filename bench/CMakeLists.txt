@@ -44,8 +44,15 @@ if(TARGET orientd)
   add_dependencies(orient_soak orientd)
   if(BUILD_TESTING)
     # A short soak: no error, and RSS flat (within 64 MiB) after the warm-up; no timing check.
+    # Under ASan freed memory waits in its quarantine (256 MiB by default) before reuse, so RSS
+    # climbs by design there; the sanitizer build checks errors and leaks, not the RSS bound.
+    set(_soak_rss_bound 64)
+    if(ORIENT_SANITIZE)
+      set(_soak_rss_bound 1024)
+    endif()
     add_test(NAME orient_soak_short
-             COMMAND orient_soak --seconds=20 --streams=8 --unary_clients=4 --check)
+             COMMAND orient_soak --seconds=20 --streams=8 --unary_clients=4 --check
+                     --max_rss_growth_mib=${_soak_rss_bound})
     set_tests_properties(orient_soak_short PROPERTIES TIMEOUT 120 LABELS soak)
     # Not a timing check: proves the load tool and the echo baseline still run end to end.
     add_test(NAME orient_load_runs
