@@ -37,6 +37,7 @@ if(TARGET orientd)
   add_dependencies(orient_load orientd orient_echo)
   # The soak: bounded load with orientd's RSS over time (docs/reliability.md).
   add_executable(orient_soak soak.cc)
+  target_include_directories(orient_soak PRIVATE ${PROJECT_SOURCE_DIR})  # bench/server_process.h
   target_link_libraries(orient_soak PRIVATE orient::proto absl::flags absl::flags_parse
                         absl::flags_usage absl::str_format absl::strings absl::synchronization
                         orient::warnings)

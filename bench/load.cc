@@ -9,10 +9,6 @@
 //
 //   build/bin/orient_load                         # the whole matrix, a table
 //   build/bin/orient_load --batch=256 --streams=8 --seconds=3 --json
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -31,6 +27,7 @@
 #include "absl/flags/usage.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
+#include "bench/server_process.h"
 #include "orient/v1/orient_service.grpc.pb.h"
 #include "server/malloc_tuning.h"
 
@@ -64,46 +61,6 @@ std::chrono::system_clock::time_point Deadline(double seconds) {
          std::chrono::duration_cast<std::chrono::system_clock::duration>(
              std::chrono::duration<double>(seconds));
 }
-
-// A server process on a loopback port of its own choosing, stopped with SIGTERM.
-class Child {
- public:
-  Child(const std::string& path, bool tune_malloc) {
-    int fds[2];
-    if (pipe(fds) != 0) return;
-    pid_ = fork();
-    if (pid_ == 0) {
-      dup2(fds[1], STDOUT_FILENO);
-      close(fds[0]);
-      close(fds[1]);
-      const int null = open("/dev/null", O_WRONLY);  // the servers' logs are not the results
-      if (null >= 0) dup2(null, STDERR_FILENO);
-      execl(path.c_str(), path.c_str(), "--listen=127.0.0.1:0",
-            tune_malloc ? "--tune_malloc=true" : "--tune_malloc=false",
-            static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    close(fds[1]);
-    // The first line is "NAME listening on 127.0.0.1:PORT".
-    std::string line;
-    char c;
-    while (read(fds[0], &c, 1) == 1 && c != '\n') line.push_back(c);
-    close(fds[0]);
-    const size_t at = line.rfind(' ');
-    if (at != std::string::npos) address_ = line.substr(at + 1);
-  }
-  ~Child() {
-    if (pid_ > 0) {
-      kill(pid_, SIGTERM);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
-  const std::string& address() const { return address_; }
-
- private:
-  pid_t pid_ = -1;
-  std::string address_;
-};
 
 struct Result {
   double samples_per_s = 0;
@@ -270,8 +227,10 @@ int main(int argc, char** argv) {
   const bool tune_malloc = absl::GetFlag(FLAGS_tune_malloc);
   if (tune_malloc) orient::server::TuneMallocForMessages();
 
-  Child orient(absl::GetFlag(FLAGS_orientd), tune_malloc);
-  Child echo(absl::GetFlag(FLAGS_echo), tune_malloc);
+  const std::vector<std::string> malloc_flag = {tune_malloc ? "--tune_malloc=true"
+                                                           : "--tune_malloc=false"};
+  orient::bench::ServerProcess orient(absl::GetFlag(FLAGS_orientd), malloc_flag);
+  orient::bench::ServerProcess echo(absl::GetFlag(FLAGS_echo), malloc_flag);
   if (orient.address().empty() || echo.address().empty()) {
     std::fprintf(stderr, "orient_load: could not start %s and %s\n",
                  absl::GetFlag(FLAGS_orientd).c_str(), absl::GetFlag(FLAGS_echo).c_str());

@@ -11,10 +11,6 @@
 // --check fails on any call error, on a response that does not answer its request, or when
 // RSS after the warm-up (the first quarter, at least 3 s) exceeds its value at the warm-up's
 // end by more than --max_rss_growth_mib. No timing is checked.
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -38,6 +34,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/synchronization/mutex.h"
+#include "bench/server_process.h"
 #include "orient/v1/orient_service.grpc.pb.h"
 
 ABSL_FLAG(std::string, orientd, ORIENT_SOAK_ORIENTD, "Path of the orientd binary to start.");
@@ -75,45 +72,6 @@ int64_t RssBytes(pid_t pid) {
   }
   return -1;
 }
-
-// orientd on a free loopback port, logs to /dev/null, SIGTERM at the end.
-class Server {
- public:
-  explicit Server(const std::string& path) {
-    int fds[2];
-    if (pipe(fds) != 0) return;
-    pid_ = fork();
-    if (pid_ == 0) {
-      prctl(PR_SET_PDEATHSIG, SIGKILL);
-      dup2(fds[1], STDOUT_FILENO);
-      close(fds[0]);
-      close(fds[1]);
-      const int null = open("/dev/null", O_WRONLY);
-      if (null >= 0) dup2(null, STDERR_FILENO);
-      execl(path.c_str(), path.c_str(), "--listen=127.0.0.1:0", static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    close(fds[1]);
-    std::string line;
-    char c;
-    while (read(fds[0], &c, 1) == 1 && c != '\n') line.push_back(c);
-    close(fds[0]);
-    const size_t at = line.rfind(' ');
-    if (at != std::string::npos) address_ = line.substr(at + 1);
-  }
-  ~Server() {
-    if (pid_ > 0) {
-      kill(pid_, SIGTERM);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
-  const std::string& address() const { return address_; }
-  pid_t pid() const { return pid_; }
-
- private:
-  pid_t pid_ = -1;
-  std::string address_;
-};
 
 // Latencies in microseconds, per thread, merged at the end.
 struct Stats {
@@ -255,11 +213,12 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  std::unique_ptr<Server> own;
+  std::unique_ptr<orient::bench::ServerProcess> own;
   std::string address = absl::GetFlag(FLAGS_server);
   pid_t pid = absl::GetFlag(FLAGS_server_pid);
   if (address.empty()) {
-    own = std::make_unique<Server>(absl::GetFlag(FLAGS_orientd));
+    own = std::make_unique<orient::bench::ServerProcess>(absl::GetFlag(FLAGS_orientd),
+                                                         std::vector<std::string>{});
     address = own->address();
     pid = own->pid();
     if (address.empty()) {
