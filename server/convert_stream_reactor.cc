@@ -84,7 +84,8 @@ void ConvertStreamReactor::OnReadDone(bool ok) {
   {
     absl::MutexLock lock(&mu_);
     reading_ = false;
-    if (ok) last_progress_ = absl::Now();
+    const absl::Time now = absl::Now();
+    if (ok) last_progress_ = now;
     if (!ok) {
       // The client half-closed (or the call is gone): answer what is queued, then OK.
       read_closed_ = true;
@@ -95,7 +96,7 @@ void ConvertStreamReactor::OnReadDone(bool ok) {
       return;
     } else {
       converting_ = true;
-      read_at_ = absl::Now();
+      read_at_ = now;
       current_ = free_.back();  // a read is only started while a slot is free
       free_.pop_back();
     }
