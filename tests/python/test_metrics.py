@@ -113,9 +113,9 @@ def test_stream_counts_batches_errors_and_the_open_stream(server):
 
     def batches():
         yield orient.Batch(np.tile([1.0, 0, 0, 0], (5, 1)), timestamps_ns=np.arange(5) * 10)
-        # The generator runs as the stream goes: by the time it is asked for the second batch
-        # the stream is open on the server.
-        scraped_while_open.update(server.metrics())
+        # The generator runs as the stream goes, but gRPC may ask for the second batch before
+        # the server has the call (it did under the sanitizers): wait for the gauge, bounded.
+        scraped_while_open.update(wait_for(server, "orient_active_streams", 1))
         # One timestamp out of order (40 again after 40).
         yield orient.Batch(np.tile([1.0, 0, 0, 0], (7, 1)),
                            timestamps_ns=np.array([50, 60, 40, 70, 80, 90, 100]))
