@@ -67,9 +67,8 @@ int64_t StreamConverter::FirstGridIndexAtOrAfter(int64_t t) const {
   return k;
 }
 
-absl::Status StreamConverter::Process(absl::Span<const double> in,
-                                      absl::Span<const int64_t> timestamps_ns,
-                                      StreamOutput* out) {
+absl::StatusOr<size_t> StreamConverter::CheckBatch(
+    absl::Span<const double> in, absl::Span<const int64_t> timestamps_ns) const {
   const int width = converter_.input_width();
   if (in.size() % width != 0) {
     return absl::InvalidArgumentError(absl::StrFormat(
@@ -77,32 +76,104 @@ absl::Status StreamConverter::Process(absl::Span<const double> in,
         FormatSpec(converter_.from()), in.size()));
   }
   const size_t n = in.size() / width;
-  const bool has_time = !timestamps_ns.empty();
-  if (has_time && timestamps_ns.size() != n) {
+  if (!timestamps_ns.empty() && timestamps_ns.size() != n) {
     return absl::InvalidArgumentError(absl::StrFormat(
         "expected %d timestamps (one per sample) or none, got %d", n, timestamps_ns.size()));
   }
-  const bool resampling = options_.resample_hz > 0;
-  if (resampling && n > 0 && !has_time) {
+  if (options_.resample_hz > 0 && n > 0 && timestamps_ns.empty()) {
     return absl::InvalidArgumentError("resampling needs a timestamp on every sample");
   }
+  return n;
+}
+
+void StreamConverter::FinishOutputs(absl::Span<double> values,
+                                    absl::Span<const SampleStatus> status) {
+  const int width = converter_.output_width();
+  for (size_t i = 0; i < status.size(); ++i) {
+    if (!status[i].ok()) continue;
+    const bool locked = status[i].gimbal_lock;
+    summary_.gimbal_locked += locked;
+    if (options_.continuous) continuity_.Apply(values.subspan(i * width, width), locked);
+  }
+  summary_.samples_out += static_cast<int64_t>(status.size());
+}
+
+absl::Status StreamConverter::ProcessInPlace(absl::Span<const double> in,
+                                             absl::Span<const int64_t> timestamps_ns,
+                                             absl::Span<double> out,
+                                             absl::Span<SampleStatus> status,
+                                             std::vector<Gap>* gaps) {
+  if (options_.resample_hz > 0) {
+    return absl::FailedPreconditionError("ProcessInPlace: the stream resamples; use Process");
+  }
+  absl::StatusOr<size_t> count = CheckBatch(in, timestamps_ns);
+  if (!count.ok()) return count.status();
+  const size_t n = *count;
+  absl::Status s = converter_.ConvertBatch(in, out, status);
+  if (!s.ok()) return s;
+  const int width = converter_.output_width();
+  const bool has_time = !timestamps_ns.empty();
+  for (size_t i = 0; i < n; ++i) {
+    SampleStatus& st = status[i];
+    if (has_time && st.ok()) {
+      const int64_t t = timestamps_ns[i];
+      if (has_last_time_ && t <= last_time_ns_) {
+        st.error = SampleError::kTimestampOutOfOrder;
+        st.detail = static_cast<double>(last_time_ns_ - t);
+        st.gimbal_lock = false;
+        for (int k = 0; k < width; ++k) {
+          out[i * width + k] = std::numeric_limits<double>::quiet_NaN();
+        }
+      } else {
+        if (has_last_time_ && options_.max_gap_ns > 0 && t - last_time_ns_ > options_.max_gap_ns) {
+          gaps->push_back({last_time_ns_, t, 0});
+          ++summary_.gaps;
+        }
+        last_time_ns_ = t;
+        has_last_time_ = true;
+      }
+    }
+    if (!st.ok()) ++summary_.errors_by_kind[static_cast<int>(st.error)];
+  }
+  summary_.samples_in += static_cast<int64_t>(n);
+  FinishOutputs(out, status);
+  return absl::OkStatus();
+}
+
+absl::Status StreamConverter::Process(absl::Span<const double> in,
+                                      absl::Span<const int64_t> timestamps_ns,
+                                      StreamOutput* out) {
+  absl::StatusOr<size_t> count = CheckBatch(in, timestamps_ns);
+  if (!count.ok()) return count.status();
+  const size_t n = *count;
   out->Clear();
+  if (options_.resample_hz == 0) {
+    // One output per input: one pass, straight into the output.
+    out->values.resize(n * converter_.output_width());
+    out->input_status.resize(n);
+    absl::Status s = ProcessInPlace(in, timestamps_ns, absl::MakeSpan(out->values),
+                                    absl::MakeSpan(out->input_status), &out->gaps);
+    if (!s.ok()) return s;
+    out->timestamps_ns.assign(timestamps_ns.begin(), timestamps_ns.end());
+    out->gimbal_lock.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+      out->gimbal_lock[i] = out->input_status[i].ok() && out->input_status[i].gimbal_lock;
+    }
+    out->output_count = static_cast<int>(n);
+    return absl::OkStatus();
+  }
+
+  // Resampling: through quaternions, interpolated onto the grid between the two halves.
   quats_.resize(4 * n);
   status_.resize(n);
   absl::Status s = converter_.ToQuaternions(in, absl::MakeSpan(quats_), absl::MakeSpan(status_));
   if (!s.ok()) return s;
-
-  // The quaternions to encode, their timestamps, and their statuses.
-  std::vector<double>& q_out = resampling ? grid_q_ : quats_;
-  std::vector<SampleStatus>& st_out = resampling ? grid_status_ : status_;
-  if (resampling) {
-    grid_q_.clear();
-    grid_status_.clear();
-  }
+  grid_q_.clear();
+  grid_status_.clear();
   for (size_t i = 0; i < n; ++i) {
     SampleStatus& st = status_[i];
-    const int64_t t = has_time ? timestamps_ns[i] : 0;
-    if (st.ok() && has_time && has_last_time_ && t <= last_time_ns_) {
+    const int64_t t = timestamps_ns[i];
+    if (st.ok() && has_last_time_ && t <= last_time_ns_) {
       st.error = SampleError::kTimestampOutOfOrder;
       st.detail = static_cast<double>(last_time_ns_ - t);
       for (int k = 0; k < 4; ++k) quats_[4 * i + k] = std::numeric_limits<double>::quiet_NaN();
@@ -110,81 +181,62 @@ absl::Status StreamConverter::Process(absl::Span<const double> in,
     ++summary_.samples_in;
     if (!st.ok()) {
       ++summary_.errors_by_kind[static_cast<int>(st.error)];
-      if (!resampling && has_time) out->timestamps_ns.push_back(t);
       continue;
     }
     const double* q = &quats_[4 * i];
-    const bool gap = has_time && has_last_time_ && options_.max_gap_ns > 0 &&
+    const bool gap = has_last_time_ && options_.max_gap_ns > 0 &&
                      t - last_time_ns_ > options_.max_gap_ns;
-    if (!resampling) {
-      if (gap) {
-        out->gaps.push_back({last_time_ns_, t, 0});
+    const int64_t first_at_t = FirstGridIndexAtOrAfter(t);
+    if (!has_next_k_) {
+      next_k_ = first_at_t;
+      has_next_k_ = true;
+    }
+    const int64_t inside = first_at_t - next_k_;  // grid points strictly before t
+    if (has_anchor_ && !gap && inside <= kMaxGridPointsPerInterval) {
+      const Quaternion a = Quaternion::FromUnitWxyzUnchecked(anchor_q_[0], anchor_q_[1],
+                                                             anchor_q_[2], anchor_q_[3]);
+      const Quaternion b = Quaternion::FromUnitWxyzUnchecked(q[0], q[1], q[2], q[3]);
+      const double span = static_cast<double>(t - anchor_ns_);
+      for (; next_k_ < first_at_t; ++next_k_) {
+        const int64_t tk = GridTime(next_k_);
+        const Quaternion r = Slerp(a, b, static_cast<double>(tk - anchor_ns_) / span);
+        grid_q_.insert(grid_q_.end(), {r.w(), r.x(), r.y(), r.z()});
+        out->timestamps_ns.push_back(tk);
+      }
+    } else if (inside > 0) {
+      // A gap, an interval too long to fill, or no anchor since a spec change.
+      if (has_anchor_) {
+        out->gaps.push_back({anchor_ns_, t, inside});
         ++summary_.gaps;
       }
-      if (has_time) out->timestamps_ns.push_back(t);
-    } else {
-      const int64_t first_at_t = FirstGridIndexAtOrAfter(t);
-      if (!has_next_k_) {
-        next_k_ = first_at_t;
-        has_next_k_ = true;
-      }
-      const int64_t inside = first_at_t - next_k_;  // grid points strictly before t
-      if (has_anchor_ && !gap && inside <= kMaxGridPointsPerInterval) {
-        const Quaternion a = Quaternion::FromUnitWxyzUnchecked(anchor_q_[0], anchor_q_[1],
-                                                               anchor_q_[2], anchor_q_[3]);
-        const Quaternion b = Quaternion::FromUnitWxyzUnchecked(q[0], q[1], q[2], q[3]);
-        const double span = static_cast<double>(t - anchor_ns_);
-        for (; next_k_ < first_at_t; ++next_k_) {
-          const int64_t tk = GridTime(next_k_);
-          const Quaternion r = Slerp(a, b, static_cast<double>(tk - anchor_ns_) / span);
-          grid_q_.insert(grid_q_.end(), {r.w(), r.x(), r.y(), r.z()});
-          out->timestamps_ns.push_back(tk);
-        }
-      } else if (inside > 0) {
-        // A gap, an interval too long to fill, or no anchor since a spec change.
-        if (has_anchor_) {
-          out->gaps.push_back({anchor_ns_, t, inside});
-          ++summary_.gaps;
-        }
-        summary_.skipped_grid_points += inside;
-        next_k_ = first_at_t;
-      } else if (gap) {
-        out->gaps.push_back({anchor_ns_, t, 0});
-        ++summary_.gaps;
-      }
-      if (GridTime(next_k_) == t) {
-        grid_q_.insert(grid_q_.end(), {q[0], q[1], q[2], q[3]});
-        out->timestamps_ns.push_back(t);
-        ++next_k_;
-      }
-      anchor_ns_ = t;
-      for (int k = 0; k < 4; ++k) anchor_q_[k] = q[k];
-      has_anchor_ = true;
+      summary_.skipped_grid_points += inside;
+      next_k_ = first_at_t;
+    } else if (gap) {
+      out->gaps.push_back({anchor_ns_, t, 0});
+      ++summary_.gaps;
     }
-    if (has_time) {
-      last_time_ns_ = t;
-      has_last_time_ = true;
+    if (GridTime(next_k_) == t) {
+      grid_q_.insert(grid_q_.end(), {q[0], q[1], q[2], q[3]});
+      out->timestamps_ns.push_back(t);
+      ++next_k_;
     }
+    anchor_ns_ = t;
+    for (int k = 0; k < 4; ++k) anchor_q_[k] = q[k];
+    has_anchor_ = true;
+    last_time_ns_ = t;
+    has_last_time_ = true;
   }
-  if (resampling) grid_status_.assign(grid_q_.size() / 4, SampleStatus());
+  grid_status_.assign(grid_q_.size() / 4, SampleStatus());
 
-  const size_t outputs = q_out.size() / 4;
-  const int out_width = converter_.output_width();
-  out->values.resize(outputs * out_width);
-  s = converter_.FromQuaternions(q_out, absl::MakeSpan(out->values), absl::MakeSpan(st_out));
+  const size_t outputs = grid_status_.size();
+  out->values.resize(outputs * converter_.output_width());
+  s = converter_.FromQuaternions(grid_q_, absl::MakeSpan(out->values),
+                                 absl::MakeSpan(grid_status_));
   if (!s.ok()) return s;
   out->gimbal_lock.resize(outputs);
-  for (size_t i = 0; i < outputs; ++i) {
-    const bool locked = st_out[i].ok() && st_out[i].gimbal_lock;
-    out->gimbal_lock[i] = locked;
-    if (!st_out[i].ok()) continue;
-    summary_.gimbal_locked += locked;
-    if (options_.continuous) {
-      continuity_.Apply(absl::MakeSpan(out->values).subspan(i * out_width, out_width), locked);
-    }
-  }
+  for (size_t i = 0; i < outputs; ++i) out->gimbal_lock[i] = grid_status_[i].gimbal_lock;
+  FinishOutputs(absl::MakeSpan(out->values), grid_status_);
   out->output_count = static_cast<int>(outputs);
-  summary_.samples_out += static_cast<int64_t>(outputs);
   out->input_status.assign(status_.begin(), status_.end());
   return absl::OkStatus();
 }

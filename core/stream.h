@@ -92,6 +92,14 @@ class StreamConverter {
   absl::Status Process(absl::Span<const double> in, absl::Span<const int64_t> timestamps_ns,
                        StreamOutput* out);
 
+  // Process without resampling, one output per input, written where the caller wants it (a
+  // response's own buffers, say): out holds N·output_width values and status N. One pass
+  // through the converter; timestamps are checked and gaps found as in Process. Requires
+  // options().resample_hz == 0; same errors as Process.
+  absl::Status ProcessInPlace(absl::Span<const double> in,
+                              absl::Span<const int64_t> timestamps_ns, absl::Span<double> out,
+                              absl::Span<SampleStatus> status, std::vector<Gap>* gaps);
+
   const Converter& converter() const { return converter_; }
   const StreamOptions& options() const { return options_; }
   const StreamSummary& summary() const { return summary_; }
@@ -100,6 +108,11 @@ class StreamConverter {
   StreamConverter(Converter converter, StreamOptions options);
   int64_t GridTime(int64_t k) const;
   int64_t FirstGridIndexAtOrAfter(int64_t t) const;
+  // The checks both entry points make; returns the sample count.
+  absl::StatusOr<size_t> CheckBatch(absl::Span<const double> in,
+                                    absl::Span<const int64_t> timestamps_ns) const;
+  // Flags and, with continuous, unwraps the outputs whose status is ok; counts gimbal locks.
+  void FinishOutputs(absl::Span<double> values, absl::Span<const SampleStatus> status);
 
   Converter converter_;
   StreamOptions options_;

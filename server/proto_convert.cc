@@ -397,12 +397,46 @@ absl::Status BatchConverter::ConvertStream(
         "(options.resample_hz %g) and needs one timestamp per sample",
         n, stream->options().resample_hz));
   }
-  ORIENT_RETURN_IF_ERROR(stream->Process(
-      absl::MakeConstSpan(batch.values().data(), batch.values_size()),
-      absl::MakeConstSpan(batch.timestamps_ns().data(), batch.timestamps_ns_size()),
-      &stream_out_));
+  const absl::Span<const double> values =
+      absl::MakeConstSpan(batch.values().data(), batch.values_size());
+  const absl::Span<const int64_t> timestamps =
+      absl::MakeConstSpan(batch.timestamps_ns().data(), batch.timestamps_ns_size());
+  if (stream->options().resample_hz == 0) {
+    // One output per input: converted straight into the response, in one pass.
+    const int m = converter.output_width();
+    result->Clear();  // keeps every repeated field's capacity
+    result->set_sample_count(n);
+    result->set_output_count(static_cast<uint32_t>(n));
+    result->mutable_values()->Resize(n * m, 0.0);
+    status_.resize(n);  // written by ProcessInPlace
+    stream_out_.gaps.clear();
+    ORIENT_RETURN_IF_ERROR(stream->ProcessInPlace(
+        values, timestamps, absl::MakeSpan(result->mutable_values()->mutable_data(), n * m),
+        absl::MakeSpan(status_.data(), n), &stream_out_.gaps));
+    if (HasGimbalFlags(converter.to().representation)) {
+      result->mutable_gimbal_lock()->Resize(n, false);
+      bool* flags = result->mutable_gimbal_lock()->mutable_data();
+      for (int i = 0; i < n; ++i) flags[i] = status_[i].ok() && status_[i].gimbal_lock;
+    }
+    *result->mutable_timestamps_ns() = batch.timestamps_ns();
+  } else {
+    ORIENT_RETURN_IF_ERROR(stream->Process(values, timestamps, &stream_out_));
+    CopyResampled(stream_out_, converter, n, result);
+  }
+  AddErrors(converter, n, result);
+  gaps->Clear();
+  for (const Gap& g : stream_out_.gaps) {
+    v1::StreamGap* wire = gaps->Add();
+    wire->set_from_ns(g.from_ns);
+    wire->set_to_ns(g.to_ns);
+    wire->set_skipped_grid_points(g.skipped_grid_points);
+  }
+  samples_ += n;
+  return CheckResultSize(n, *result);
+}
 
-  const StreamOutput& o = stream_out_;
+void BatchConverter::CopyResampled(const StreamOutput& o, const Converter& converter, int n,
+                                   v1::BatchResult* result) {
   const int outputs = o.output_count;
   result->Clear();  // keeps every repeated field's capacity
   result->set_sample_count(n);
@@ -418,16 +452,6 @@ absl::Status BatchConverter::ConvertStream(
   std::copy(o.timestamps_ns.begin(), o.timestamps_ns.end(),
             result->mutable_timestamps_ns()->mutable_data());
   status_.assign(o.input_status.begin(), o.input_status.end());
-  AddErrors(converter, n, result);
-  gaps->Clear();
-  for (const Gap& g : o.gaps) {
-    v1::StreamGap* wire = gaps->Add();
-    wire->set_from_ns(g.from_ns);
-    wire->set_to_ns(g.to_ns);
-    wire->set_skipped_grid_points(g.skipped_grid_points);
-  }
-  samples_ += n;
-  return CheckResultSize(n, *result);
 }
 
 absl::Status BatchConverter::Convert(const Converter& converter, const v1::SampleBatch& batch,
@@ -443,9 +467,7 @@ absl::Status BatchConverter::Convert(const Converter& converter, const v1::Sampl
   result->set_output_count(static_cast<uint32_t>(n));
   google::protobuf::RepeatedField<double>* out = result->mutable_values();
   out->Resize(n * m, 0.0);
-  // Every status is written by ConvertBatch; starting from the default costs one pass and
-  // keeps a stale status from ever leaking into a later batch.
-  status_.assign(n, SampleStatus());
+  status_.resize(n);  // ConvertBatch writes every status (it starts them at the default)
   ORIENT_RETURN_IF_ERROR(converter.ConvertBatch(
       absl::MakeConstSpan(batch.values().data(), value_count),
       absl::MakeSpan(out->mutable_data(), n * m), absl::MakeSpan(status_.data(), n)));

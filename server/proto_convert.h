@@ -106,9 +106,12 @@ class BatchConverter {
   // Appends a SampleError per rejected sample of status_[0, n).
   void AddErrors(const Converter& converter, int n, v1::BatchResult* result);
   absl::Status CheckResultSize(int n, const v1::BatchResult& result) const;
+  // A resampled stream's outputs into result; its statuses into status_.
+  void CopyResampled(const StreamOutput& o, const Converter& converter, int n,
+                     v1::BatchResult* result);
 
   std::vector<SampleStatus> status_;  // one per sample, capacity kept between batches
-  StreamOutput stream_out_;           // ConvertStream's output, capacity kept between batches
+  StreamOutput stream_out_;  // a resampled stream's output (and any stream's gaps), capacity kept
   int64_t samples_ = 0;
   int64_t errors_ = 0;
   int64_t errors_by_kind_[kSampleErrorKinds] = {};

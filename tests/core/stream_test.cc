@@ -233,6 +233,71 @@ TEST(StreamTimestamps, GapsAreReported) {
   EXPECT_EQ(out.output_count, 4);
 }
 
+TEST(StreamInPlace, MatchesConvertBatchAndKeepsTheStreamRules) {
+  // Random Euler angles to matrices, with a NaN sample, one timestamp out of order and a gap:
+  // the in-place pass gives ConvertBatch's values for the good samples and Process's rules.
+  SeededRandom rng(7);
+  constexpr int kN = 300;  // several tiles and a partial one
+  std::vector<double> in(3 * kN);
+  std::vector<int64_t> t(kN);
+  for (int i = 0; i < kN; ++i) {
+    for (int k = 0; k < 3; ++k) in[3 * i + k] = rng.Uniform(-3, 3);
+    t[i] = 1000 * i;
+  }
+  in[3 * 5] = std::nan("");
+  t[40] = t[39];  // out of order
+  for (int i = 200; i < kN; ++i) t[i] += 1000000;  // a 1 ms jump: a gap over 10 µs
+  const absl::StatusOr<Converter> c = Converter::Create("euler:ZYX", "matrix");
+  ASSERT_THAT(c, IsOk());
+  std::vector<double> expected(9 * kN);
+  std::vector<SampleStatus> expected_status(kN);
+  ASSERT_THAT(c->ConvertBatch(in, absl::MakeSpan(expected), absl::MakeSpan(expected_status)),
+              IsOk());
+
+  StreamConverter s = MakeStream("euler:ZYX", "matrix", MaxGap(10000));
+  std::vector<double> out(9 * kN);
+  std::vector<SampleStatus> status(kN);
+  std::vector<Gap> gaps;
+  ASSERT_THAT(s.ProcessInPlace(in, t, absl::MakeSpan(out), absl::MakeSpan(status), &gaps),
+              IsOk());
+  for (int i = 0; i < kN; ++i) {
+    if (i == 5 || i == 40) continue;
+    ASSERT_TRUE(status[i].ok()) << i;
+    for (int k = 0; k < 9; ++k) EXPECT_EQ(out[9 * i + k], expected[9 * i + k]) << i;
+  }
+  EXPECT_EQ(status[5].error, SampleError::kNonFinite);
+  EXPECT_EQ(status[40].error, SampleError::kTimestampOutOfOrder);
+  for (int k = 0; k < 9; ++k) EXPECT_TRUE(std::isnan(out[9 * 40 + k]));
+  ASSERT_EQ(gaps.size(), 1u);
+  EXPECT_EQ(gaps[0].from_ns, t[199]);
+  EXPECT_EQ(gaps[0].to_ns, t[200]);
+  EXPECT_EQ(s.summary().samples_in, kN);
+  EXPECT_EQ(s.summary().errors(), 2);
+
+  // Process, on a fresh stream, says the same.
+  StreamConverter p = MakeStream("euler:ZYX", "matrix", MaxGap(10000));
+  StreamOutput po;
+  ASSERT_THAT(p.Process(in, t, &po), IsOk());
+  ASSERT_EQ(po.values.size(), out.size());
+  for (size_t i = 0; i < out.size(); ++i) {
+    if (std::isnan(out[i])) {
+      EXPECT_TRUE(std::isnan(po.values[i])) << i;
+    } else {
+      EXPECT_EQ(po.values[i], out[i]) << i;
+    }
+  }
+  EXPECT_EQ(po.timestamps_ns, t);
+  ASSERT_EQ(po.gaps.size(), 1u);
+
+  // A resampling stream has no in-place pass.
+  StreamConverter r = MakeStream("quat", "quat", Resampled(10));
+  std::vector<double> q = {1, 0, 0, 0};
+  std::vector<SampleStatus> one(1);
+  EXPECT_THAT(r.ProcessInPlace(q, std::vector<int64_t>{1}, absl::MakeSpan(q),
+                               absl::MakeSpan(one), &gaps),
+              StatusIs(absl::StatusCode::kFailedPrecondition, "resamples"));
+}
+
 TEST(StreamBatch, BadSizesAreRejectedBeforeAnyStateChanges) {
   StreamConverter s = MakeStream("quat", "quat", Resampled(10));
   StreamOutput out;
