@@ -12,6 +12,7 @@ add_library(orient_core
   stream.cc
   internal/batch.cc
   internal/codec.cc
+  internal/matrix_avx512.cc
   internal/nearest_rotation.cc
 )
 add_library(orient::core ALIAS orient_core)
@@ -25,5 +26,5 @@ target_compile_options(orient_core PUBLIC -ffp-contract=off)
 
 # The batch kernels: -O3 for the vectoriser; no errno from sqrt and no trap semantics, so
 # selects and sqrt vectorise. Not -ffast-math: IEEE order, NaN checks and -0 stay exact.
-set_source_files_properties(internal/batch.cc PROPERTIES COMPILE_OPTIONS
+set_source_files_properties(internal/batch.cc internal/matrix_avx512.cc PROPERTIES COMPILE_OPTIONS
   "-O3;-fno-math-errno;-fno-trapping-math")

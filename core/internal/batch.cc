@@ -5,6 +5,7 @@
 #include <cstring>
 #include <limits>
 
+#include "core/internal/matrix_avx512.h"
 #include "core/internal/simd_math.h"
 
 // Flags cross the loops as doubles (0 or 1): a narrower type in a loop of doubles stops GCC
@@ -281,7 +282,8 @@ ORIENT_KERNEL void EncodeQuatLoop(const QuatTile& t, int n, double vsign, bool x
   }
 }
 
-// R(q) of a unit q. The output goes through a TripleTile: the value at 9l + 3a + b of the
+// R(q/|q|) as QuatToMatrix (kernels.h), same operations in the same order. The output goes
+// through a TripleTile: the value at 9l + 3a + b of the
 // output (a, b = r, c row-major; c, r column-major) is kept at t3->c[b][3l + a]. Both this
 // loop and StoreTriples then move groups of three, which GCC vectorises; a group of nine (the
 // matrix straight to its place) it does not.
@@ -297,12 +299,13 @@ ORIENT_INLINE void EncodeMatrix(const QuatTile& __restrict t, int n, double vsig
   double* __restrict c2 = t3->c[2];
   for (int l = 0; l < n; ++l) {
     const double w = t.w[l], x = vsign * t.x[l], y = vsign * t.y[l], z = vsign * t.z[l];
+    const double s = 2 / (w * w + x * x + y * y + z * z);
     const double xx = x * x, yy = y * y, zz = z * z;
     const double xy = x * y, xz = x * z, yz = y * z;
     const double wx = w * x, wy = w * y, wz = w * z;
-    const double m00 = 1 - 2 * (yy + zz), m01 = 2 * (xy - wz), m02 = 2 * (xz + wy);
-    const double m10 = 2 * (xy + wz), m11 = 1 - 2 * (xx + zz), m12 = 2 * (yz - wx);
-    const double m20 = 2 * (xz - wy), m21 = 2 * (yz + wx), m22 = 1 - 2 * (xx + yy);
+    const double m00 = 1 - s * (yy + zz), m01 = s * (xy - wz), m02 = s * (xz + wy);
+    const double m10 = s * (xy + wz), m11 = 1 - s * (xx + zz), m12 = s * (yz - wx);
+    const double m20 = s * (xz - wy), m21 = s * (yz + wx), m22 = 1 - s * (xx + yy);
     c0[3 * l] = m00;
     c1[3 * l] = kColMajor ? m10 : m01;
     c2[3 * l] = kColMajor ? m20 : m02;
@@ -514,11 +517,13 @@ void EncodeTile(const Layout& L, const QuatTile& t, int n, double* out, SampleSt
       EncodeQuatLoop(t, n, vsign, L.xyzw, out);
       break;
     case Representation::kMatrix:
-    {
-      TripleTile t3;
-      EncodeMatrixLoop(t, n, vsign, L.colmajor, &t3);
-      StoreTriples(t3, n, out);
-    }
+      if (HaveMatrixAvx512()) {
+        EncodeMatrixAvx512(t, n, vsign, L.colmajor, out);
+      } else {
+        TripleTile t3;
+        EncodeMatrixLoop(t, n, vsign, L.colmajor, &t3);
+        StoreTriples(t3, n, out);
+      }
       break;
     case Representation::kEuler:
     case Representation::kYpr:

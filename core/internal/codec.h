@@ -56,10 +56,12 @@ inline double HalfSinc(double theta) {
 }
 
 // Whether Encode(L) gives the same values for every positive scale of its quaternion: the
-// Euler angles do (atan2 of component pairs). For them a quaternion input is not normalised
-// (see DecodeQuaternion), which saves a square root, a division and a rounding.
+// Euler angles do (atan2 of component pairs), and so does the matrix (QuatToMatrix divides by
+// |q|²). For them a quaternion input is not normalised (see DecodeQuaternion), which saves a
+// square root, a division and a rounding.
 inline bool EncodeIsScaleFree(const Layout& L) {
-  return L.repr == Representation::kEuler || L.repr == Representation::kYpr ||
+  return L.repr == Representation::kMatrix || L.repr == Representation::kEuler ||
+         L.repr == Representation::kYpr ||
          L.repr == Representation::kRpy;
 }
 

@@ -76,20 +76,23 @@ inline double WrapPi(double a) {
   return a;
 }
 
-// Row-major R(q) for a unit q.
+// Row-major R(q/|q|) for any q with |q|² in [kMinRawNorm2, kMaxRawNorm2] (codec.h): 2/|q|²
+// takes the place of the 2 of the unit formula, so a scaled q needs no square root. For a unit q
+// (|q|² rounding to 1) the result is the unit formula's, bit for bit.
 inline void QuatToMatrix(const Quat& q, double* m) {
+  const double s = 2 / (q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
   const double xx = q.x * q.x, yy = q.y * q.y, zz = q.z * q.z;
   const double xy = q.x * q.y, xz = q.x * q.z, yz = q.y * q.z;
   const double wx = q.w * q.x, wy = q.w * q.y, wz = q.w * q.z;
-  m[0] = 1 - 2 * (yy + zz);
-  m[1] = 2 * (xy - wz);
-  m[2] = 2 * (xz + wy);
-  m[3] = 2 * (xy + wz);
-  m[4] = 1 - 2 * (xx + zz);
-  m[5] = 2 * (yz - wx);
-  m[6] = 2 * (xz - wy);
-  m[7] = 2 * (yz + wx);
-  m[8] = 1 - 2 * (xx + yy);
+  m[0] = 1 - s * (yy + zz);
+  m[1] = s * (xy - wz);
+  m[2] = s * (xz + wy);
+  m[3] = s * (xy + wz);
+  m[4] = 1 - s * (xx + zz);
+  m[5] = s * (yz - wx);
+  m[6] = s * (xz - wy);
+  m[7] = s * (yz + wx);
+  m[8] = 1 - s * (xx + yy);
 }
 
 // The quaternion of a row-major rotation matrix by Shepperd's method (the branch on the

@@ -126,6 +126,34 @@ TEST(Batch, YprRpyMatrixAndFramesMatchScalarReference) {
   EXPECT_LE(WorstDifference("quat", "rotvec", q), kScalarReferenceTol);
 }
 
+// The matrix encoder (hand-vectorised where AVX-512F is found, eight samples at a time, the
+// rest one by one) computes the scalar formula's bits for every length of batch and layout.
+TEST(Batch, MatrixOutputIsTheScalarReferenceBitForBit) {
+  SeededRandom rng(64);
+  for (const char* to :
+       {"matrix", "matrix:colmajor", "matrix:passive", "matrix:colmajor:passive"}) {
+    for (int n : {1, 7, 8, 9, 15, 16, 17, 127, 128, 129, 300}) {
+      const std::vector<double> q = RandomQuaternions(rng, n);
+      const Converter c = *Converter::Create("quat", to);
+      std::vector<double> out(9 * n);
+      std::vector<SampleStatus> st(n);
+      ASSERT_THAT(c.ConvertBatch(q, absl::MakeSpan(out), absl::MakeSpan(st)), IsOk());
+      const internal::Layout lf = internal::MakeLayout(c.from());
+      const internal::Layout lt = internal::MakeLayout(c.to());
+      for (int i = 0; i < n; ++i) {
+        internal::Quat r;
+        SampleStatus rs;
+        ASSERT_TRUE(internal::Decode(lf, &q[4 * i], &r, &rs, /*unit=*/false));
+        double ref[9];
+        internal::Encode(lt, r, ref, &rs);
+        for (int k = 0; k < 9; ++k) {
+          ASSERT_EQ(out[9 * i + k], ref[k]) << to << " n=" << n << " sample " << i << " #" << k;
+        }
+      }
+    }
+  }
+}
+
 TEST(Batch, BadSamplesAmongGoodOnesGetTheScalarStatus) {
   const double inf = INFINITY, nan = NAN;
   const std::vector<double> q = {1, 0, 0, 0,   nan, 0, 0, 0,  0, 0, 0, 0,   1e-10, 0, 0, 0,
