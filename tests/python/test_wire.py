@@ -69,13 +69,34 @@ def test_result_arrays_of_a_message_merged_from_pieces(rng):
     assert values.shape == (4, 3) and not gimbal.any()
 
 
-def test_length_delimited_fields_reject_truncated_bytes():
-    data = _result([1.0, 2.0, 3.0], [True], 1).SerializeToString()
-    assert _wire._length_delimited_fields(data) is not None
-    assert _wire._length_delimited_fields(data[:-3]) is None
+def test_parse_stream_response_gives_the_message_and_its_packed_fields(rng):
+    response = convert_pb2.ConvertStreamResponse(sequence=9, source_id="imu")
+    values = rng.normal(size=30).tolist()
+    gimbal = [True, False] * 5
+    response.result.CopyFrom(_result(values, gimbal, 10))
+    response.summary.samples_in = 10
+    message, packed = _wire.parse_stream_response(response.SerializeToString())
+    assert message == response
+    got_values, got_gimbal = _wire.result_arrays(message.result, 3, packed)
+    np.testing.assert_array_equal(got_values.ravel(), np.array(values))
+    np.testing.assert_array_equal(got_gimbal, np.array(gimbal))
 
 
-def test_packed_joins_chunks():
-    data = np.arange(6, dtype="<f8").tobytes()
-    joined = _wire._packed(data, [(0, 16), (24, 24)], "<f8")
-    np.testing.assert_array_equal(joined, [0.0, 1.0, 3.0, 4.0, 5.0])
+def test_a_result_split_in_chunks_takes_the_slow_route(rng):
+    # On the wire a packed field may come in pieces; the bytes view keeps only the last
+    # piece, the counts differ, and the protobuf API (which joins them) answers instead.
+    first, second = rng.normal(size=6).tolist(), rng.normal(size=3).tolist()
+    piece_a = convert_pb2.ConvertStreamResponse(sequence=1)
+    piece_a.result.sample_count = 3
+    piece_a.result.output_count = 3
+    piece_a.result.values.extend(first)
+    piece_b = convert_pb2.ConvertStreamResponse()
+    piece_b.result.values.extend(second)
+    message, packed = _wire.parse_stream_response(
+        piece_a.SerializeToString() + piece_b.SerializeToString()
+    )
+    assert len(packed.values) == 8 * 3  # the last piece only
+    values, gimbal = _wire.result_arrays(message.result, 3, packed)
+    np.testing.assert_array_equal(values.ravel(), np.array(first + second))
+    assert values.shape == (3, 3) and not gimbal.any()
+    assert values.flags.writeable

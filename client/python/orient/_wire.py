@@ -11,9 +11,10 @@ values here, the byte route about 2 µs each (bench/python_stream.py measures th
 
 from __future__ import annotations
 
-from typing import Dict, List, Optional, Tuple
+from typing import Any, List, Optional, Tuple
 
 import numpy as np
+from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
 
 from orient._proto import convert_pb2, spec_pb2
 from orient.errors import invalid_argument
@@ -71,6 +72,7 @@ def as_timestamps(timestamps: Optional[object], n: int) -> Optional[np.ndarray]:
 _SAMPLE_BATCH_VALUES = 1
 _BATCH_RESULT_VALUES = 2
 _BATCH_RESULT_GIMBAL_LOCK = 3
+_STREAM_RESPONSE_RESULT = 3
 _LENGTH_DELIMITED = 2
 
 
@@ -84,51 +86,46 @@ def _varint(n: int) -> bytes:
         out.append(low | 0x80)
 
 
-def _read_varint(data: bytes, i: int) -> Tuple[int, int]:
-    """Returns the varint at data[i:] and the offset after it."""
-    value = shift = 0
-    while True:
-        if i >= len(data):
-            raise ValueError("truncated varint")
-        byte = data[i]
-        i += 1
-        value |= (byte & 0x7F) << shift
-        shift += 7
-        if not byte & 0x80:
-            return value, i
+def _packed_views() -> Tuple[Any, Any]:
+    """Message classes that read a serialized BatchResult's (and ConvertStreamResponse's
+    result's) packed values and gimbal_lock as the bytes they are: a packed field and a bytes
+    field share the wire type, and protobuf's C parser finds them where a Python scan of the
+    fields cost 2–3 µs a result. Built in a private pool."""
+    fdp = descriptor_pb2.FieldDescriptorProto
+    file_proto = descriptor_pb2.FileDescriptorProto(
+        name="orient_client_views.proto", package="orient_client_views", syntax="proto3"
+    )
+    result = file_proto.message_type.add(name="BatchResultPacked")
+    for name, number in (("values", _BATCH_RESULT_VALUES),
+                         ("gimbal_lock", _BATCH_RESULT_GIMBAL_LOCK)):
+        result.field.add(name=name, number=number, type=fdp.TYPE_BYTES,
+                         label=fdp.LABEL_OPTIONAL)
+    response = file_proto.message_type.add(name="ConvertStreamResponsePacked")
+    response.field.add(name="result", number=_STREAM_RESPONSE_RESULT, type=fdp.TYPE_MESSAGE,
+                       label=fdp.LABEL_OPTIONAL,
+                       type_name=".orient_client_views.BatchResultPacked")
+    pool = descriptor_pool.DescriptorPool()
+    pool.Add(file_proto)
+    factory = message_factory.MessageFactory(pool)
+    return (
+        factory.GetPrototype(pool.FindMessageTypeByName("orient_client_views.BatchResultPacked")),
+        factory.GetPrototype(
+            pool.FindMessageTypeByName("orient_client_views.ConvertStreamResponsePacked")
+        ),
+    )
 
 
-def _length_delimited_fields(data: bytes) -> Optional[Dict[int, List[Tuple[int, int]]]]:
-    """Returns, for each length-delimited field of a serialized message, the (offset, length)
-    of its chunks in order; None if the bytes hold a wire type this reader does not skip."""
-    fields: Dict[int, List[Tuple[int, int]]] = {}
-    i = 0
-    try:
-        while i < len(data):
-            key, i = _read_varint(data, i)
-            number, wire_type = key >> 3, key & 7
-            if wire_type == 0:
-                _, i = _read_varint(data, i)
-            elif wire_type == 1:
-                i += 8
-            elif wire_type == 5:
-                i += 4
-            elif wire_type == _LENGTH_DELIMITED:
-                length, i = _read_varint(data, i)
-                fields.setdefault(number, []).append((i, length))
-                i += length
-            else:
-                return None
-    except ValueError:
-        return None
-    return fields if i == len(data) else None
+_BatchResultPacked, _StreamResponsePacked = _packed_views()
 
 
-def _packed(data: bytes, chunks: List[Tuple[int, int]], dtype: str) -> np.ndarray:
-    """A writable array of the packed chunks' fixed-width values."""
-    parts = [np.frombuffer(data, dtype=dtype, count=n // np.dtype(dtype).itemsize, offset=o)
-             for o, n in chunks]
-    return parts[0].copy() if len(parts) == 1 else np.concatenate(parts)
+def parse_stream_response(data: bytes) -> Tuple[convert_pb2.ConvertStreamResponse, Any]:
+    """The deserializer of ConvertStream's responses: the message, and its result's packed
+    fields as bytes (for result_arrays), read from the one serialized copy."""
+    return (convert_pb2.ConvertStreamResponse.FromString(data),
+            _StreamResponsePacked.FromString(data).result)
+
+
+_VALUES_TAG = _varint(_SAMPLE_BATCH_VALUES << 3 | _LENGTH_DELIMITED)
 
 
 def fill_batch(
@@ -137,8 +134,7 @@ def fill_batch(
     """Packs an (N, k) array (and N timestamps) into a SampleBatch."""
     raw = np.ascontiguousarray(samples, dtype="<f8").tobytes()
     if raw:
-        tag = _varint(_SAMPLE_BATCH_VALUES << 3 | _LENGTH_DELIMITED)
-        batch.MergeFromString(tag + _varint(len(raw)) + raw)
+        batch.MergeFromString(_VALUES_TAG + _varint(len(raw)) + raw)
     if timestamps is not None:
         batch.timestamps_ns.extend(timestamps.tolist())  # varints: no byte route
 
@@ -148,24 +144,26 @@ def output_count(result: convert_pb2.BatchResult) -> int:
     return result.output_count or result.sample_count
 
 
-def result_arrays(result: convert_pb2.BatchResult, m: int) -> Tuple[np.ndarray, np.ndarray]:
+def result_arrays(
+    result: convert_pb2.BatchResult, m: int, packed: Optional[Any] = None
+) -> Tuple[np.ndarray, np.ndarray]:
     """Returns the result's values as an (M, m) array (NaN rows for rejected samples) and its
-    M gimbal-lock flags (all False when the output is not Euler angles)."""
+    M gimbal-lock flags (all False when the output is not Euler angles). ``packed``: the
+    result's packed fields from parse_stream_response, if the caller has them."""
     n = output_count(result)
-    data = result.SerializeToString()
-    fields = _length_delimited_fields(data)
-    values = gimbal = None
-    if fields is not None:
-        chunks = fields.get(_BATCH_RESULT_VALUES)
-        values = _packed(data, chunks, "<f8") if chunks else np.empty(0)
-        chunks = fields.get(_BATCH_RESULT_GIMBAL_LOCK)
-        gimbal = _packed(data, chunks, "u1") != 0 if chunks else np.zeros(0, dtype=bool)
-    if values is None or values.size != len(result.values) or gimbal.size != len(
-        result.gimbal_lock
-    ):  # not the layout this reader expects: the slow route, which always works
+    if packed is None:
+        packed = _BatchResultPacked.FromString(result.SerializeToString())
+    # A packed field may come in several chunks, of which a bytes field keeps the last: the
+    # counts tell, and the slow route (which always works) takes any such result.
+    values = np.frombuffer(packed.values, dtype="<f8").copy()
+    flags = packed.gimbal_lock
+    gimbal = np.frombuffer(flags, dtype="u1") != 0 if flags else None
+    if values.size != len(result.values) or (
+        gimbal.size if gimbal is not None else 0
+    ) != len(result.gimbal_lock):
         values = np.array(result.values, dtype=np.float64)
         gimbal = np.array(result.gimbal_lock, dtype=bool)
-    if not gimbal.size:
+    if gimbal is None or not gimbal.size:
         gimbal = np.zeros(n, dtype=bool)
     return (values.reshape(n, m) if n else np.empty((0, m))), gimbal
 
@@ -179,6 +177,8 @@ def result_timestamps(result: convert_pb2.BatchResult) -> Optional[np.ndarray]:
 
 def sample_errors(result: convert_pb2.BatchResult, offset: int = 0) -> List[SampleError]:
     """Returns the result's rejected samples, their indices shifted by ``offset``."""
+    if not len(result.errors):  # the usual case, without building an iterator
+        return []
     return [
         SampleError(index=offset + e.index, code=_error_name(e.code), message=e.message)
         for e in result.errors
@@ -187,6 +187,8 @@ def sample_errors(result: convert_pb2.BatchResult, offset: int = 0) -> List[Samp
 
 def gaps(response: convert_pb2.ConvertStreamResponse) -> List[Gap]:
     """Returns the gaps a stream response reports."""
+    if not len(response.gaps):
+        return []
     return [Gap(g.from_ns, g.to_ns, g.skipped_grid_points) for g in response.gaps]
 
 
@@ -195,11 +197,12 @@ def summary(response: convert_pb2.ConvertStreamResponse) -> Optional[StreamSumma
     if not response.HasField("summary"):
         return None
     s = response.summary
+    by_code = s.errors_by_code
     return StreamSummary(
         samples_in=s.samples_in,
         samples_out=s.samples_out,
         errors=s.errors,
-        errors_by_code={_error_name(c.code): c.count for c in s.errors_by_code},
+        errors_by_code={_error_name(c.code): c.count for c in by_code} if len(by_code) else {},
         gimbal_locked=s.gimbal_locked,
         gaps=s.gaps,
         skipped_grid_points=s.skipped_grid_points,

@@ -19,7 +19,6 @@ import functools
 import json
 import os
 import pathlib
-import threading
 from typing import Any, Deque, Iterable, Iterator, List, Optional, Tuple, Type, Union
 
 import grpc
@@ -42,6 +41,7 @@ from orient.results import Batch, SampleError, StreamResult
 __all__ = ["Client"]
 
 _HEALTH_CHECK = "/grpc.health.v1.Health/Check"
+_CONVERT_STREAM_METHOD = "/orient.v1.OrientService/ConvertStream"
 
 #: A PEM file: its path (str or os.PathLike), or its contents as bytes.
 PemSource = Union[str, "os.PathLike[str]", bytes]
@@ -133,6 +133,12 @@ class Client:
         else:
             self._channel = grpc.insecure_channel(target, options=options)
         self._stub = orient_service_pb2_grpc.OrientServiceStub(self._channel)
+        # ConvertStream with its responses read once into the message and the packed bytes.
+        self._convert_stream = self._channel.stream_stream(
+            _CONVERT_STREAM_METHOD,
+            request_serializer=convert_pb2.ConvertStreamRequest.SerializeToString,
+            response_deserializer=_wire.parse_stream_response,
+        )
         self._closed = False
 
     @property
@@ -298,20 +304,22 @@ class Client:
         options = _wire.stream_options(continuous, resample_hz, max_gap_s, max_gap_ns)
         resampling = bool(resample_hz)
         pending: Deque[Tuple[int, int, int, bool]] = collections.deque()
-        lock = threading.Lock()
         failure: List[BaseException] = []
 
         def requests() -> Iterator[convert_pb2.ConvertStreamRequest]:
             sequence = 0
             try:
                 for item in batches:
-                    batch = item if isinstance(item, Batch) else Batch(item)
-                    samples, _ = _wire.as_samples(batch.values, f"batch {sequence + 1}")
-                    timestamps = _wire.as_timestamps(batch.timestamps_ns, samples.shape[0])
+                    if isinstance(item, Batch):
+                        values, times = item.values, item.timestamps_ns
+                        new_from, new_to = item.from_spec, item.to_spec
+                    else:  # a plain array, the common case
+                        values, times, new_from, new_to = item, None, None, None
+                    samples, _ = _wire.as_samples(values, f"batch {sequence + 1}")
+                    timestamps = _wire.as_timestamps(times, samples.shape[0])
                     sequence += 1
                     request = convert_pb2.ConvertStreamRequest(sequence=sequence)
                     # The first request sets the specs; a later one only changes them.
-                    new_from, new_to = batch.from_spec, batch.to_spec
                     if sequence == 1:
                         new_from, new_to = new_from or from_spec, new_to or to_spec
                         if source_id:
@@ -323,21 +331,20 @@ class Client:
                     if new_to:
                         request.to.CopyFrom(_wire.spec(new_to))
                     _wire.fill_batch(request.batch, samples, timestamps)
-                    with lock:
-                        pending.append(
-                            (sequence, samples.shape[0], samples.shape[1], bool(new_from or new_to))
-                        )
+                    # One thread appends, one pops: deque's append and popleft are atomic.
+                    pending.append(
+                        (sequence, samples.shape[0], samples.shape[1], bool(new_from or new_to))
+                    )
                     yield request
             except Exception as e:  # reported to the caller once the answers so far are in
                 failure.append(e)
 
-        call = self._stub.ConvertStream(requests(), timeout=timeout, metadata=self._metadata)
+        call = self._convert_stream(requests(), timeout=timeout, metadata=self._metadata)
         finished = False
         try:
             info = None
-            for response in _rpc_errors_raised(call):
-                with lock:
-                    expected = pending.popleft() if pending else None
+            for response, packed in _rpc_errors_raised(call):
+                expected = pending.popleft() if pending else None
                 if expected is None or response.sequence != expected[0]:
                     raise DataLossError(
                         grpc.StatusCode.DATA_LOSS,
@@ -376,7 +383,7 @@ class Client:
                         f"{result.sample_count} samples ({len(result.values)} values) for {n} "
                         "sent",
                     )
-                values, gimbal_lock = _wire.result_arrays(result, info.output_width)
+                values, gimbal_lock = _wire.result_arrays(result, info.output_width, packed)
                 yield StreamResult(
                     sequence=sequence,
                     values=values,
@@ -395,13 +402,13 @@ class Client:
                 call.cancel()
         if failure:
             raise failure[0]
-        with lock:
-            if pending:
-                raise DataLossError(
-                    grpc.StatusCode.DATA_LOSS,
-                    f"ConvertStream: the stream ended with batches {pending[0][0]} to "
-                    f"{pending[-1][0]} ({sum(p[1] for p in pending)} samples) unanswered",
-                )
+        unanswered = list(pending)  # a snapshot: the sending thread may still be appending
+        if unanswered:
+            raise DataLossError(
+                grpc.StatusCode.DATA_LOSS,
+                f"ConvertStream: the stream ended with batches {unanswered[0][0]} to "
+                f"{unanswered[-1][0]} ({sum(p[1] for p in unanswered)} samples) unanswered",
+            )
 
     # Helpers -------------------------------------------------------------------------------
 
