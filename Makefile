@@ -36,7 +36,7 @@ bench: build
 	$(BUILD_DIR)/bin/orient_load --seconds=2
 	/usr/bin/python3 bench/scipy_compare.py --bench=$(BUILD_DIR)/bin/orient_core_bench
 	ORIENT_PYTHON_DIR=$(BUILD_DIR)/python /usr/bin/python3 bench/python_stream.py \
-	  --orientd=$(BUILD_DIR)/bin/orientd
+	  --orientd=$(BUILD_DIR)/bin/orientd --rounds=5 --seconds=2
 
 clean:
 	rm -rf $(BUILD_DIR)
