@@ -36,6 +36,9 @@ ABSL_FLAG(std::string, echo, ORIENT_LOAD_ECHO, "Path of the orient_echo baseline
 ABSL_FLAG(int, batch, 0, "Samples per message; 0 runs 1, 16, 256 and 4096.");
 ABSL_FLAG(int, streams, 0, "Concurrent streams (or unary threads); 0 runs 1 and 8.");
 ABSL_FLAG(double, seconds, 2.0, "Length of each measurement, per server and round.");
+ABSL_FLAG(int, rounds, 2,
+          "A B rounds per measurement; the best of them counts for each server (the VM's "
+          "noise moves single rounds by tens of percent).");
 ABSL_FLAG(std::string, modes, "stream,pingpong,unary", "Which measurements, comma-separated.");
 ABSL_FLAG(bool, json, false, "One JSON object per measurement instead of a table.");
 ABSL_FLAG(bool, tune_malloc, true,
@@ -203,7 +206,9 @@ Result Measure(const std::string& mode, const std::string& address, int batch, i
 }
 
 // The better of two rounds: more throughput; for ping-pong the lower p50 (with its p99).
+// A round that got nothing back has no p50: it never wins.
 Result Best(const Result& a, const Result& b, bool latency) {
+  if (a.samples_per_s == 0 || b.samples_per_s == 0) return a.samples_per_s > 0 ? a : b;
   if (latency) return a.p50_us <= b.p50_us ? a : b;
   return a.samples_per_s >= b.samples_per_s ? a : b;
 }
@@ -218,6 +223,11 @@ int main(int argc, char** argv) {
   const double seconds = absl::GetFlag(FLAGS_seconds);
   if (!(seconds > 0 && seconds <= 600)) {
     std::fprintf(stderr, "orient_load: --seconds must be in (0, 600]\n");
+    return 2;
+  }
+  const int rounds = absl::GetFlag(FLAGS_rounds);
+  if (rounds < 1 || rounds > 100) {
+    std::fprintf(stderr, "orient_load: --rounds must be in [1, 100]\n");
     return 2;
   }
   std::vector<int> batches = {1, 16, 256, 4096}, streams = {1, 8};
@@ -246,13 +256,14 @@ int main(int argc, char** argv) {
     const std::string m(mode);
     for (int b : batches) {
       for (int k : (m == "pingpong" ? std::vector<int>{1} : streams)) {
-        // A B A B: the same conditions for both, twice.
-        const Result a1 = Measure(m, orient.address(), b, k, seconds);
-        const Result e1 = Measure(m, echo.address(), b, k, seconds);
-        const Result a2 = Measure(m, orient.address(), b, k, seconds);
-        const Result e2 = Measure(m, echo.address(), b, k, seconds);
+        // A B A B …: the same conditions for both, round after round.
         const bool latency = m == "pingpong";
-        const Result a = Best(a1, a2, latency), e = Best(e1, e2, latency);
+        Result a = Measure(m, orient.address(), b, k, seconds);
+        Result e = Measure(m, echo.address(), b, k, seconds);
+        for (int r = 1; r < rounds; ++r) {
+          a = Best(a, Measure(m, orient.address(), b, k, seconds), latency);
+          e = Best(e, Measure(m, echo.address(), b, k, seconds), latency);
+        }
         if (a.samples_per_s == 0 || e.samples_per_s == 0) ++failures;
         const double ratio = e.samples_per_s > 0 ? a.samples_per_s / e.samples_per_s : 0;
         if (json) {
