@@ -94,8 +94,8 @@ class StreamConverter {
 
   // Process without resampling, one output per input, written where the caller wants it (a
   // response's own buffers, say): out holds N·output_width values and status N. One pass
-  // through the converter; timestamps are checked and gaps found as in Process. Requires
-  // options().resample_hz == 0; same errors as Process.
+  // through the converter; timestamps are checked and gaps found as in Process. Errors: those
+  // of Process, and kFailedPrecondition for a stream that resamples (use Process).
   absl::Status ProcessInPlace(absl::Span<const double> in,
                               absl::Span<const int64_t> timestamps_ns, absl::Span<double> out,
                               absl::Span<SampleStatus> status, std::vector<Gap>* gaps);

@@ -282,11 +282,11 @@ ORIENT_KERNEL void EncodeQuatLoop(const QuatTile& t, int n, double vsign, bool x
   }
 }
 
-// R(q/|q|) as QuatToMatrix (kernels.h), same operations in the same order. The output goes
-// through a TripleTile: the value at 9l + 3a + b of the
-// output (a, b = r, c row-major; c, r column-major) is kept at t3->c[b][3l + a]. Both this
-// loop and StoreTriples then move groups of three, which GCC vectorises; a group of nine (the
-// matrix straight to its place) it does not.
+// R(q/|q|) as QuatToMatrix (kernels.h), same operations in the same order; the encoder for
+// CPUs without AVX-512F (matrix_avx512.h). The output goes through a TripleTile: the value at
+// 9l + 3a + b of the output (a, b = r, c row-major; c, r column-major) is kept at
+// t3->c[b][3l + a]. Both this loop and StoreTriples then move groups of three, which GCC
+// vectorises; a group of nine (the matrix straight to its place) it does not.
 struct TripleTile {
   alignas(64) double c[3][3 * kTile];
 };
