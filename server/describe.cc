@@ -194,6 +194,9 @@ v1::DescribeResponse BuildDescribeResponse(const ServiceOptions& options) {
 
   d.mutable_limits()->set_max_batch_samples(static_cast<uint32_t>(options.max_batch));
   d.mutable_limits()->set_max_message_bytes(static_cast<uint64_t>(options.max_message_bytes));
+  d.mutable_limits()->set_max_streams(static_cast<uint32_t>(options.max_streams));
+  d.mutable_limits()->set_stream_idle_timeout_ms(
+      static_cast<uint64_t>(absl::ToInt64Milliseconds(options.stream_idle_timeout)));
   d.mutable_tolerances()->set_min_quaternion_norm(kMinQuaternionNorm);
   d.mutable_tolerances()->set_orthonormal_tolerance(kOrthonormalTolerance);
   d.mutable_tolerances()->set_gimbal_lock_tolerance_rad(kGimbalLockTolerance);

@@ -3,12 +3,14 @@
 #include <google/protobuf/util/json_util.h>
 
 #include <algorithm>
+#include <string>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
+#include "absl/time/time.h"
 #include "client/cpp/exit_codes.h"
 #include "client/cpp/status.h"
 
@@ -111,9 +113,18 @@ std::string FormatDescribe(const v1::DescribeResponse& d) {
   }
 
   if (d.has_limits()) {
-    absl::StrAppend(&s, "\nLimits: at most ", d.limits().max_batch_samples(),
-                    " samples per batch, messages up to ", d.limits().max_message_bytes(),
-                    " bytes\n");
+    const v1::Limits& l = d.limits();
+    absl::StrAppend(&s, "\nLimits: at most ", l.max_batch_samples(),
+                    " samples per batch, messages up to ", l.max_message_bytes(), " bytes; ",
+                    l.max_streams() > 0 ? absl::StrCat("at most ", l.max_streams(), " streams")
+                                        : std::string("no stream limit"),
+                    ", ",
+                    l.stream_idle_timeout_ms() > 0
+                        ? absl::StrCat("idle streams ended after ",
+                                       absl::FormatDuration(
+                                           absl::Milliseconds(l.stream_idle_timeout_ms())))
+                        : std::string("idle streams kept"),
+                    "\n");
   }
   if (d.has_tolerances()) {
     const v1::Tolerances& t = d.tolerances();

@@ -531,7 +531,8 @@ TEST_F(CliTest, Describe) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* part :
        {"orientd ", "Representations", "quat ", "w x y z", "xyzw", "euler", "ZYX", "R = Rz(a1)",
-        "@ned", "world NED  body FRD", "@unity", "Limits: at most", "gimbal lock within"}) {
+        "@ned", "world NED  body FRD", "@unity", "Limits: at most", "at most 4096 streams",
+        "idle streams ended after 10m", "gimbal lock within"}) {
     EXPECT_THAT(r.out, HasSubstr(part));
   }
   r = Cli({"describe", "--json"});

@@ -248,6 +248,8 @@ def test_describe(client: orient.Client) -> None:
     presets = {p.name: (p.world, p.body) for p in d.presets}
     assert presets["ned"] == ("NED", "FRD") and presets["unity"] == ("EUN", "RUF")
     assert d.limits.max_batch_samples > 0
+    # orientd's defaults: --max_streams=4096, --stream_idle_timeout=10m.
+    assert (d.limits.max_streams, d.limits.stream_idle_timeout_ms) == (4096, 600_000)
 
 
 def test_health(client: orient.Client) -> None:

@@ -21,7 +21,8 @@ class DescribeTest : public ::testing::Test {
  protected:
   void SetUp() override {
     absl::StatusOr<std::unique_ptr<OrientdProcess>> server =
-        OrientdProcess::Start({"--max_batch=1234", "--max_message_bytes=2000000"});
+        OrientdProcess::Start({"--max_batch=1234", "--max_message_bytes=2000000",
+                               "--max_streams=77", "--stream_idle_timeout=90s"});
     ASSERT_TRUE(server.ok()) << server.status();
     server_ = *std::move(server);
     auto stub = v1::OrientService::NewStub(server_->NewChannel());
@@ -121,6 +122,8 @@ TEST_F(DescribeTest, ListsOptionsUnitsAndFrameLetters) {
 TEST_F(DescribeTest, ReportsLimitsToleranceAndVersion) {
   EXPECT_EQ(d_.limits().max_batch_samples(), 1234u);
   EXPECT_EQ(d_.limits().max_message_bytes(), 2000000u);
+  EXPECT_EQ(d_.limits().max_streams(), 77u);
+  EXPECT_EQ(d_.limits().stream_idle_timeout_ms(), 90000u);
   EXPECT_EQ(d_.tolerances().gimbal_lock_tolerance_rad(), kGimbalLockTolerance);
   EXPECT_GT(d_.tolerances().min_quaternion_norm(), 0);
   EXPECT_FALSE(d_.server_version().empty());
