@@ -86,16 +86,11 @@ absl::StatusOr<size_t> StreamConverter::CheckBatch(
   return n;
 }
 
-void StreamConverter::FinishOutputs(absl::Span<double> values,
-                                    absl::Span<const SampleStatus> status) {
-  const int width = converter_.output_width();
-  for (size_t i = 0; i < status.size(); ++i) {
-    if (!status[i].ok()) continue;
-    const bool locked = status[i].gimbal_lock;
-    summary_.gimbal_locked += locked;
-    if (options_.continuous) continuity_.Apply(values.subspan(i * width, width), locked);
-  }
-  summary_.samples_out += static_cast<int64_t>(status.size());
+void StreamConverter::FinishOutput(absl::Span<double> value, const SampleStatus& status) {
+  ++summary_.samples_out;
+  if (!status.ok()) return;
+  summary_.gimbal_locked += status.gimbal_lock;
+  if (options_.continuous) continuity_.Apply(value, status.gimbal_lock);
 }
 
 absl::Status StreamConverter::ProcessInPlace(absl::Span<const double> in,
@@ -134,9 +129,9 @@ absl::Status StreamConverter::ProcessInPlace(absl::Span<const double> in,
       }
     }
     if (!st.ok()) ++summary_.errors_by_kind[static_cast<int>(st.error)];
+    FinishOutput(out.subspan(i * width, width), st);
   }
   summary_.samples_in += static_cast<int64_t>(n);
-  FinishOutputs(out, status);
   return absl::OkStatus();
 }
 
@@ -229,13 +224,16 @@ absl::Status StreamConverter::Process(absl::Span<const double> in,
   grid_status_.assign(grid_q_.size() / 4, SampleStatus());
 
   const size_t outputs = grid_status_.size();
-  out->values.resize(outputs * converter_.output_width());
+  const int width = converter_.output_width();
+  out->values.resize(outputs * width);
   s = converter_.FromQuaternions(grid_q_, absl::MakeSpan(out->values),
                                  absl::MakeSpan(grid_status_));
   if (!s.ok()) return s;
   out->gimbal_lock.resize(outputs);
-  for (size_t i = 0; i < outputs; ++i) out->gimbal_lock[i] = grid_status_[i].gimbal_lock;
-  FinishOutputs(absl::MakeSpan(out->values), grid_status_);
+  for (size_t i = 0; i < outputs; ++i) {
+    out->gimbal_lock[i] = grid_status_[i].gimbal_lock;
+    FinishOutput(absl::MakeSpan(out->values).subspan(i * width, width), grid_status_[i]);
+  }
   out->output_count = static_cast<int>(outputs);
   out->input_status.assign(status_.begin(), status_.end());
   return absl::OkStatus();

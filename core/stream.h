@@ -111,8 +111,9 @@ class StreamConverter {
   // The checks both entry points make; returns the sample count.
   absl::StatusOr<size_t> CheckBatch(absl::Span<const double> in,
                                     absl::Span<const int64_t> timestamps_ns) const;
-  // Flags and, with continuous, unwraps the outputs whose status is ok; counts gimbal locks.
-  void FinishOutputs(absl::Span<double> values, absl::Span<const SampleStatus> status);
+  // Counts one output and, if its status is ok, its gimbal lock, and with continuous unwraps
+  // it against the previous one (in place).
+  void FinishOutput(absl::Span<double> value, const SampleStatus& status);
 
   Converter converter_;
   StreamOptions options_;
