@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -160,7 +161,22 @@ TEST(Limits, SilentConnectionIsClosedAfterTheHandshakeTimeout) {
 // amount, and orientd's memory stays bounded (three response slots a stream, the HTTP/2
 // windows), however much the client tries to send.
 TEST(Limits, SlowConsumerCannotGrowServerMemory) {
+#if defined(__SANITIZE_ADDRESS__)
+  // ASan keeps freed blocks in a quarantine (256 MiB by default), so RSS would count every
+  // response already sent, not what is held. This orientd gets a small quarantine instead.
+  const char* inherited = std::getenv("ASAN_OPTIONS");
+  const std::string saved = inherited == nullptr ? "" : inherited;
+  setenv("ASAN_OPTIONS", absl::StrCat(saved, saved.empty() ? "" : ":",
+                                      "quarantine_size_mb=4").c_str(), 1);
   absl::StatusOr<std::unique_ptr<OrientdProcess>> server = OrientdProcess::Start();
+  if (inherited == nullptr) {
+    unsetenv("ASAN_OPTIONS");
+  } else {
+    setenv("ASAN_OPTIONS", saved.c_str(), 1);
+  }
+#else
+  absl::StatusOr<std::unique_ptr<OrientdProcess>> server = OrientdProcess::Start();
+#endif
   ASSERT_TRUE(server.ok()) << server.status();
   const pid_t pid = (*server)->pid();
   auto stub = v1::OrientService::NewStub((*server)->NewChannel());
