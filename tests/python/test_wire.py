@@ -82,6 +82,20 @@ def test_parse_stream_response_gives_the_message_and_its_packed_fields(rng):
     np.testing.assert_array_equal(got_gimbal, np.array(gimbal))
 
 
+def test_parse_convert_response_gives_the_message_and_its_packed_fields(rng):
+    # Convert's result is field 2, the stream's field 3: each view reads its own.
+    response = convert_pb2.ConvertResponse()
+    values = rng.normal(size=12).tolist()
+    gimbal = [False, True, True, False]
+    response.result.CopyFrom(_result(values, gimbal, 4))
+    response.conversion.output_width = 3
+    message, packed = _wire.parse_convert_response(response.SerializeToString())
+    assert message == response
+    got_values, got_gimbal = _wire.result_arrays(message.result, 3, packed)
+    np.testing.assert_array_equal(got_values.ravel(), np.array(values))
+    np.testing.assert_array_equal(got_gimbal, np.array(gimbal))
+
+
 def test_a_result_split_in_chunks_takes_the_slow_route(rng):
     # On the wire a packed field may come in pieces; the bytes view keeps only the last
     # piece, the counts differ, and the protobuf API (which joins them) answers instead.

@@ -73,6 +73,7 @@ _SAMPLE_BATCH_VALUES = 1
 _BATCH_RESULT_VALUES = 2
 _BATCH_RESULT_GIMBAL_LOCK = 3
 _STREAM_RESPONSE_RESULT = 3
+_CONVERT_RESPONSE_RESULT = 2
 _LENGTH_DELIMITED = 2
 
 
@@ -86,11 +87,11 @@ def _varint(n: int) -> bytes:
         out.append(low | 0x80)
 
 
-def _packed_views() -> Tuple[Any, Any]:
-    """Message classes that read a serialized BatchResult's (and ConvertStreamResponse's
-    result's) packed values and gimbal_lock as the bytes they are: a packed field and a bytes
-    field share the wire type, and protobuf's C parser finds them where a Python scan of the
-    fields cost 2–3 µs a result. Built in a private pool."""
+def _packed_views() -> Tuple[Any, Any, Any]:
+    """Message classes that read a serialized BatchResult's (and ConvertStreamResponse's and
+    ConvertResponse's result's) packed values and gimbal_lock as the bytes they are: a packed
+    field and a bytes field share the wire type, and protobuf's C parser finds them where a
+    Python scan of the fields cost 2–3 µs a result. Built in a private pool."""
     fdp = descriptor_pb2.FieldDescriptorProto
     file_proto = descriptor_pb2.FileDescriptorProto(
         name="orient_client_views.proto", package="orient_client_views", syntax="proto3"
@@ -100,22 +101,22 @@ def _packed_views() -> Tuple[Any, Any]:
                          ("gimbal_lock", _BATCH_RESULT_GIMBAL_LOCK)):
         result.field.add(name=name, number=number, type=fdp.TYPE_BYTES,
                          label=fdp.LABEL_OPTIONAL)
-    response = file_proto.message_type.add(name="ConvertStreamResponsePacked")
-    response.field.add(name="result", number=_STREAM_RESPONSE_RESULT, type=fdp.TYPE_MESSAGE,
-                       label=fdp.LABEL_OPTIONAL,
-                       type_name=".orient_client_views.BatchResultPacked")
+    names = ("ConvertStreamResponsePacked", "ConvertResponsePacked")
+    for name, number in zip(names, (_STREAM_RESPONSE_RESULT, _CONVERT_RESPONSE_RESULT)):
+        response = file_proto.message_type.add(name=name)
+        response.field.add(name="result", number=number, type=fdp.TYPE_MESSAGE,
+                           label=fdp.LABEL_OPTIONAL,
+                           type_name=".orient_client_views.BatchResultPacked")
     pool = descriptor_pool.DescriptorPool()
     pool.Add(file_proto)
     factory = message_factory.MessageFactory(pool)
-    return (
-        factory.GetPrototype(pool.FindMessageTypeByName("orient_client_views.BatchResultPacked")),
-        factory.GetPrototype(
-            pool.FindMessageTypeByName("orient_client_views.ConvertStreamResponsePacked")
-        ),
+    return tuple(  # type: ignore[return-value]
+        factory.GetPrototype(pool.FindMessageTypeByName(f"orient_client_views.{name}"))
+        for name in ("BatchResultPacked",) + names
     )
 
 
-_BatchResultPacked, _StreamResponsePacked = _packed_views()
+_BatchResultPacked, _StreamResponsePacked, _ConvertResponsePacked = _packed_views()
 
 
 def parse_stream_response(data: bytes) -> Tuple[convert_pb2.ConvertStreamResponse, Any]:
@@ -123,6 +124,12 @@ def parse_stream_response(data: bytes) -> Tuple[convert_pb2.ConvertStreamRespons
     fields as bytes (for result_arrays), read from the one serialized copy."""
     return (convert_pb2.ConvertStreamResponse.FromString(data),
             _StreamResponsePacked.FromString(data).result)
+
+
+def parse_convert_response(data: bytes) -> Tuple[convert_pb2.ConvertResponse, Any]:
+    """The deserializer of Convert's responses, as parse_stream_response."""
+    return (convert_pb2.ConvertResponse.FromString(data),
+            _ConvertResponsePacked.FromString(data).result)
 
 
 _VALUES_TAG = _varint(_SAMPLE_BATCH_VALUES << 3 | _LENGTH_DELIMITED)

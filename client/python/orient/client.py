@@ -42,6 +42,7 @@ __all__ = ["Client"]
 
 _HEALTH_CHECK = "/grpc.health.v1.Health/Check"
 _CONVERT_STREAM_METHOD = "/orient.v1.OrientService/ConvertStream"
+_CONVERT_METHOD = "/orient.v1.OrientService/Convert"
 
 #: A PEM file: its path (str or os.PathLike), or its contents as bytes.
 PemSource = Union[str, "os.PathLike[str]", bytes]
@@ -139,6 +140,12 @@ class Client:
             request_serializer=convert_pb2.ConvertStreamRequest.SerializeToString,
             response_deserializer=_wire.parse_stream_response,
         )
+        # Convert likewise: the result's bytes without serializing it again.
+        self._convert = self._channel.unary_unary(
+            _CONVERT_METHOD,
+            request_serializer=convert_pb2.ConvertRequest.SerializeToString,
+            response_deserializer=_wire.parse_convert_response,
+        )
         self._closed = False
 
     @property
@@ -198,7 +205,7 @@ class Client:
             chunk = samples[start : start + self._batch_size]
             request = convert_pb2.ConvertRequest(**{"from": request_from, "to": request_to})
             _wire.fill_batch(request.batch, chunk, None)
-            response = self._unary(self._stub.Convert, request)
+            response, packed = self._unary(self._convert, request)
             info = response.conversion
             if out is None:
                 if k != info.input_width and (n > 0 or k != 0):
@@ -214,7 +221,7 @@ class Client:
                     f"{chunk.shape[0]} sent (rows {start} to {start + chunk.shape[0] - 1})",
                 )
             out[start : start + chunk.shape[0]] = _wire.result_arrays(
-                response.result, info.output_width
+                response.result, info.output_width, packed
             )[0]
             errors.extend(_wire.sample_errors(response.result, offset=start))
             start += chunk.shape[0]
