@@ -91,7 +91,10 @@ std::shared_ptr<grpc::Channel> Connect(const std::string& address) {
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(16 << 20);
   args.SetMaxSendMessageSize(16 << 20);
-  return grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args);
+  auto channel = grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args);
+  // Connected before any clock starts: the handshake is not what is measured.
+  channel->WaitForConnected(std::chrono::system_clock::now() + std::chrono::seconds(30));
+  return channel;
 }
 
 // K pipelined streams: a writer thread per stream sends until the time is up; the stream's
@@ -113,7 +116,8 @@ Result Stream(const std::string& address, int batch, int streams, double seconds
         ConvertStreamRequest request;
         FillRequest(values, &request);
         SetSpecs(&request);
-        for (uint64_t seq = 1; Clock::now() < stop; ++seq) {
+        // At least one request, however late the thread starts (a tiny --seconds in a test).
+        for (uint64_t seq = 1; seq == 1 || Clock::now() < stop; ++seq) {
           request.set_sequence(seq);
           if (!rw->Write(request)) break;
           if (seq == 1) request.clear_from(), request.clear_to();
@@ -147,7 +151,8 @@ Result PingPong(const std::string& address, int batch, double seconds) {
   int64_t samples = 0;
   const auto start = Clock::now();
   const Clock::time_point stop = start + Span(seconds);
-  for (uint64_t seq = 1; Clock::now() < stop && latencies_us.size() < 10000000; ++seq) {
+  for (uint64_t seq = 1; seq == 1 || (Clock::now() < stop && latencies_us.size() < 10000000);
+       ++seq) {
     request.set_sequence(seq);
     const auto t0 = Clock::now();
     if (!rw->Write(request) || !rw->Read(&response)) break;
@@ -184,12 +189,12 @@ Result Unary(const std::string& address, int batch, int threads_n, double second
       request.mutable_batch()->mutable_values()->Assign(values.begin(), values.end());
       ConvertResponse response;
       int64_t mine = 0;
-      while (Clock::now() < stop) {
+      do {  // at least one call
         grpc::ClientContext context;
         context.set_deadline(Deadline(seconds));
         if (!stub->Convert(&context, request, &response).ok()) break;
         mine += response.result().sample_count();
-      }
+      } while (Clock::now() < stop);
       samples += mine;
     });
   }

@@ -122,16 +122,22 @@ class LoadBalancingTest : public ::testing::Test {
   void SetUp() override {
     std::vector<std::string> addresses;
     for (int i = 0; i < kServers; ++i) {
-      // --shutdown_delay: on SIGTERM, NOT_SERVING for a second before calls are refused, so that
-      // round_robin (which watches health) has moved away.
+      // --shutdown_delay: on SIGTERM, NOT_SERVING for 3 s before calls are refused, so that
+      // round_robin (which watches health) has moved away, even on a slow machine.
       absl::StatusOr<std::unique_ptr<Orientd>> s =
-          Orientd::Start({"--metrics_listen=127.0.0.1:0", "--shutdown_delay=1s"});
+          Orientd::Start(
+              {"--metrics_listen=127.0.0.1:0", "--shutdown_delay=3s", "--shutdown_grace=5s"});
       ASSERT_TRUE(s.ok()) << s.status();
       ASSERT_FALSE((*s)->metrics_address().empty());
       addresses.push_back((*s)->address());
       servers_.push_back(*std::move(s));
     }
     target_ = absl::StrCat("ipv4:", absl::StrJoin(addresses, ","));
+  }
+
+  // All three wait out their --shutdown_delay together, not one after another.
+  void TearDown() override {
+    for (const auto& server : servers_) server->Terminate();
   }
 
   std::unique_ptr<client::OrientClient> Client(const std::string& lb) {
@@ -156,6 +162,30 @@ class LoadBalancingTest : public ::testing::Test {
     }
   }
 
+  // Each server's samples by method ("Convert", "ConvertStream"); 0 for none yet.
+  std::vector<double> ServedByEach(const std::string& method) {
+    std::vector<double> out;
+    for (const auto& server : servers_) {
+      absl::StatusOr<std::map<std::string, double>> m = Scrape(server->metrics_address());
+      EXPECT_TRUE(m.ok()) << m.status();
+      out.push_back(m.ok() ? std::max(Served(*m, method), 0.0) : -1);
+    }
+    return out;
+  }
+
+  // round_robin spreads calls over READY connections only, and one is READY once its
+  // server's health watch has said SERVING: calls until every server has answered one
+  // (at most 10 s), so that what follows sees all three.
+  void WarmUpEveryServer(const client::OrientClient& client, std::mt19937_64* rng) {
+    const absl::Time deadline = absl::Now() + absl::Seconds(10);
+    for (;;) {
+      CheckedConvert(client, rng);
+      const std::vector<double> served = ServedByEach("Convert");
+      if (*std::min_element(served.begin(), served.end()) > 0) return;
+      ASSERT_LT(absl::Now(), deadline) << "a server never became READY";
+    }
+  }
+
   std::vector<std::unique_ptr<Orientd>> servers_;
   std::string target_;
 };
@@ -164,6 +194,8 @@ TEST_F(LoadBalancingTest, RoundRobinSpreadsCallsAndStreamsOverEveryServer) {
   std::unique_ptr<client::OrientClient> client = Client("round_robin");
   ASSERT_NE(client, nullptr);
   std::mt19937_64 rng(kSeed);
+  WarmUpEveryServer(*client, &rng);
+  const std::vector<double> warm = ServedByEach("Convert");
   constexpr int kCalls = 30;
   for (int i = 0; i < kCalls; ++i) CheckedConvert(*client, &rng);
   // Streams: each one stays on one server; six of them go round the three.
@@ -204,9 +236,10 @@ TEST_F(LoadBalancingTest, RoundRobinSpreadsCallsAndStreamsOverEveryServer) {
   for (int i = 0; i < kServers; ++i) {
     absl::StatusOr<std::map<std::string, double>> m = Scrape(servers_[i]->metrics_address());
     ASSERT_TRUE(m.ok()) << m.status();
-    EXPECT_GT(Served(*m, "Convert"), 0) << "server " << i << " served no Convert call";
+    const double converted = Served(*m, "Convert") - warm[i];
+    EXPECT_GT(converted, 0) << "server " << i << " served no Convert call";
     EXPECT_GT(Served(*m, "ConvertStream"), 0) << "server " << i << " served no stream";
-    convert_total += Served(*m, "Convert");
+    convert_total += converted;
     stream_total += Served(*m, "ConvertStream");
   }
   // Between them, the servers counted every sample sent, once.

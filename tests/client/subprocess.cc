@@ -173,17 +173,23 @@ absl::StatusOr<std::unique_ptr<Orientd>> Orientd::Start(const std::vector<std::s
       absl::StrCat("orientd (", kOrientdPath, ") did not print its address; stdout: '", text, "'"));
 }
 
+void Orientd::Terminate() {
+  if (stopped_ || terminated_) return;
+  terminated_ = true;
+  kill(pid_, SIGTERM);  // a second one would force orientd to exit at once
+}
+
 int Orientd::Stop(absl::Duration timeout) {
   if (stopped_) return exit_code_;
+  Terminate();
   stopped_ = true;
-  kill(pid_, SIGTERM);
   exit_code_ = Reap(pid_, timeout, nullptr);  // killed at the deadline: -1
   return exit_code_;
 }
 
 Orientd::~Orientd() {
   if (stopped_) return;
-  kill(pid_, SIGTERM);
+  Terminate();
   if (Reap(pid_, absl::Seconds(15), nullptr) < 0) {
     kill(pid_, SIGKILL);
     waitpid(pid_, nullptr, 0);

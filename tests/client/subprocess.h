@@ -60,6 +60,9 @@ class Orientd {
   // SIGTERM, then waits up to `timeout` for the exit; returns the exit status (-1 if it had to
   // be killed). Once stopped, the destructor does nothing.
   int Stop(absl::Duration timeout = absl::Seconds(30));
+  // SIGTERM without waiting (Stop or the destructor waits later, without a second signal):
+  // several servers then shut down side by side.
+  void Terminate();
 
  private:
   Orientd(pid_t pid, std::string address) : pid_(pid), address_(std::move(address)) {}
@@ -67,6 +70,7 @@ class Orientd {
   std::string address_;
   std::string metrics_address_;
   bool stopped_ = false;
+  bool terminated_ = false;
   int exit_code_ = -1;
 };
 

@@ -37,6 +37,7 @@ class Orientd:
     def __init__(self, flags: Optional[List[str]] = None, timeout: float = 20.0,
                  stderr: Optional[IO[str]] = None) -> None:
         """``stderr``: a file for the server's logs (default: the test's own stderr)."""
+        self._terminated = False
         self.process = subprocess.Popen(
             [ORIENTD, "--listen=127.0.0.1:0", "--worker_threads=2", "--shutdown_grace=2s"]
             + list(flags or []),
@@ -83,9 +84,16 @@ class Orientd:
         assert self.metrics_address, "start orientd with --metrics_listen=127.0.0.1:0"
         return scrape(self.metrics_address)
 
+    def terminate(self) -> None:
+        """SIGTERM without waiting (stop() then waits without a second signal, which would
+        force an immediate exit): several servers shut down side by side."""
+        if self.process.poll() is None and not self._terminated:
+            self._terminated = True
+            self.process.send_signal(signal.SIGTERM)
+
     def stop(self) -> None:
         if self.process.poll() is None:
-            self.process.send_signal(signal.SIGTERM)
+            self.terminate()
             try:
                 self.process.wait(timeout=15)
             except subprocess.TimeoutExpired:

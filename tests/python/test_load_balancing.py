@@ -58,9 +58,12 @@ def servers():
         for _ in range(SERVERS):
             # --shutdown_delay: after SIGTERM, health says NOT_SERVING for a while before calls
             # are refused, so that round_robin (which watches health) moves away first.
-            started.append(Orientd(["--metrics_listen=127.0.0.1:0", "--shutdown_delay=1s"]))
+            started.append(Orientd(["--metrics_listen=127.0.0.1:0", "--shutdown_delay=3s",
+                                   "--shutdown_grace=5s"]))
         yield started
     finally:
+        for s in started:  # all wait out their --shutdown_delay together
+            s.terminate()
         for s in started:
             s.stop()
 
@@ -84,15 +87,25 @@ def test_round_robin_spreads_over_three_and_survives_one_stopping(servers):
     target = "ipv4:" + ",".join(s.address for s in servers)
     rng = np.random.default_rng(20261213)
     with orient.Client(target, timeout=30, lb="round_robin") as client:
-        # Part 1: unary calls and streams spread over all three.
+        # round_robin uses READY connections only, and one is READY once its server's health
+        # watch has said SERVING: warm up until every server has answered a call (10 s at most).
         sent = 0
+        deadline = time.monotonic() + 10
+        while not all(s.metrics()['orient_samples_total{method="Convert"}'] > 0
+                      for s in servers):
+            assert time.monotonic() < deadline, "a server never became READY"
+            sent += check_convert(client, rng)
+        warm = [s.metrics()['orient_samples_total{method="Convert"}'] for s in servers]
+
+        # Part 1: unary calls and streams spread over all three.
         for _ in range(30):
             sent += check_convert(client, rng)
         for _ in range(6):
             sent += check_stream(client, rng)
         before = [s.metrics() for s in servers]
         for i, m in enumerate(before):
-            assert m['orient_samples_total{method="Convert"}'] > 0, f"server {i} got no call"
+            assert m['orient_samples_total{method="Convert"}'] > warm[i], \
+                f"server {i} got no call"
             assert m['orient_samples_total{method="ConvertStream"}'] > 0, \
                 f"server {i} got no stream"
         # Each server counted what it served, and together exactly what was sent.

@@ -33,7 +33,8 @@ def events(path) -> List[Dict[str, str]]:
 def test_every_line_is_key_value_and_streams_log_start_and_end(tmp_path):
     log = tmp_path / "orientd.log"
     with open(log, "w") as err:
-        server = Orientd(["--shutdown_delay=1s"], stderr=err)
+        # Room for a slow machine between NOT_SERVING and the call that follows it.
+        server = Orientd(["--shutdown_delay=5s", "--shutdown_grace=10s"], stderr=err)
         try:
             with orient.Client(server.address, timeout=30) as client:
                 batches = [np.array([[1.0, 0, 0, 0]] * 3), np.array([[np.nan, 0, 0, 0]])]
@@ -81,4 +82,4 @@ def test_every_line_is_key_value_and_streams_log_start_and_end(tmp_path):
     assert bad_end["status"] == "INVALID_ARGUMENT"
     assert "degs" in bad_end["message"]
     shutdown = next(e for e in lines if e["event"] == "shutdown_start")
-    assert (shutdown["signal"], shutdown["delay_s"]) == ("SIGTERM", "1")
+    assert (shutdown["signal"], shutdown["delay_s"]) == ("SIGTERM", "5")

@@ -127,9 +127,11 @@ def test_stream_counts_batches_errors_and_the_open_stream(server):
     assert [len(r.errors) for r in results] == [0, 1, 0]
     assert scraped_while_open["orient_active_streams"] == 1
 
-    m = wait_for(server, 'orient_rpcs_total{code="OK",method="ConvertStream"}', 1)
-    assert m['orient_rpcs_total{code="OK",method="ConvertStream"}'] == 1
+    # The call is counted and the gauge lowered one after the other: wait for each.
+    wait_for(server, 'orient_rpcs_total{code="OK",method="ConvertStream"}', 1)
+    m = wait_for(server, "orient_active_streams", 0)
     assert m["orient_active_streams"] == 0
+    assert m['orient_rpcs_total{code="OK",method="ConvertStream"}'] == 1
     assert m['orient_samples_total{method="ConvertStream"}'] == 13
     assert m['orient_sample_errors_total{kind="timestamp_out_of_order"}'] == 1
     assert m['orient_batch_samples_count{method="ConvertStream"}'] == 3
@@ -145,9 +147,10 @@ def test_stream_ended_by_a_bad_spec_is_counted_by_its_code(server):
         with pytest.raises(orient.InvalidArgumentError):
             list(client.stream([np.array([[1.0, 0, 0, 0]])], "quat", "ypr:degs"))
     key = 'orient_rpcs_total{code="INVALID_ARGUMENT",method="ConvertStream"}'
-    m = wait_for(server, key, 1)
-    assert m[key] == 1
+    wait_for(server, key, 1)
+    m = wait_for(server, "orient_active_streams", 0)
     assert m["orient_active_streams"] == 0
+    assert m[key] == 1
     assert m['orient_samples_total{method="ConvertStream"}'] == 0
 
 

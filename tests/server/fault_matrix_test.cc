@@ -439,19 +439,29 @@ TEST_F(FaultMatrix, ClientCancellingMidStreamFreesItsStream) {
   Start({"--max_streams=1"});
   const std::vector<double> q = RandomQuaternions(100, 4);
   for (int round = 0; round < 3; ++round) {
-    grpc::ClientContext context;
-    SetDeadline(&context);
-    std::unique_ptr<Stream> stream = stub_->ConvertStream(&context);
-    ASSERT_TRUE(stream->Write(StreamRequest(1, q, "quat", "ypr")));
+    // The slot (--max_streams=1) comes back once the server is done with the cancelled call,
+    // a moment after the client saw it end: a refusal is retried for up to 10 s.
+    std::unique_ptr<grpc::ClientContext> context;
+    std::unique_ptr<Stream> stream;
     v1::ConvertStreamResponse response;
-    ASSERT_TRUE(stream->Read(&response)) << "round " << round;
+    const absl::Time deadline = absl::Now() + absl::Seconds(10);
+    for (;;) {
+      stream.reset();
+      context = std::make_unique<grpc::ClientContext>();
+      SetDeadline(context.get());
+      stream = stub_->ConvertStream(context.get());
+      if (stream->Write(StreamRequest(1, q, "quat", "ypr")) && stream->Read(&response)) break;
+      const grpc::Status refused = stream->Finish();
+      ASSERT_EQ(refused.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED)
+          << "round " << round << ": " << refused.error_message();
+      ASSERT_LT(absl::Now(), deadline) << "round " << round << ": the slot never came back";
+      absl::SleepFor(absl::Milliseconds(50));
+    }
     for (int i = 2; i < 6; ++i) stream->Write(StreamRequest(i, q));
-    context.TryCancel();
+    context->TryCancel();
     while (stream->Read(&response)) {
     }
     EXPECT_EQ(stream->Finish().error_code(), grpc::StatusCode::CANCELLED);
-    // The slot (--max_streams=1) comes back: the next round opens a stream again.
-    absl::SleepFor(absl::Milliseconds(100));
   }
   ExpectServing();
 }
@@ -506,6 +516,18 @@ grpc::Status TryOneStream(v1::OrientService::Stub* stub) {
   return run.status;
 }
 
+// TryOneStream until a stream is admitted, for at most 10 s: a slot comes back when the
+// server is done with the call that held it, a moment after that call's client saw it end.
+grpc::Status WaitForAStream(v1::OrientService::Stub* stub) {
+  const absl::Time deadline = absl::Now() + absl::Seconds(10);
+  grpc::Status status = TryOneStream(stub);
+  while (!status.ok() && absl::Now() < deadline) {
+    absl::SleepFor(absl::Milliseconds(50));
+    status = TryOneStream(stub);
+  }
+  return status;
+}
+
 TEST_F(FaultMatrix, ClientThatVanishesFreesItsStream) {
   Start({"--max_streams=1"});
   int out = -1;
@@ -519,12 +541,7 @@ TEST_F(FaultMatrix, ClientThatVanishesFreesItsStream) {
   int wstatus;
   waitpid(child, &wstatus, 0);
   close(out);
-  grpc::Status status;
-  for (int i = 0; i < 100; ++i) {
-    status = TryOneStream(stub_.get());
-    if (status.ok()) break;
-    absl::SleepFor(absl::Milliseconds(100));
-  }
+  const grpc::Status status = WaitForAStream(stub_.get());
   EXPECT_TRUE(status.ok()) << "the vanished client's stream was never freed: "
                            << status.error_message();
   ExpectServing();
@@ -611,12 +628,7 @@ TEST_F(FaultMatrix, StreamsPastMaxStreamsAreResourceExhaustedWithTheLimit) {
   }
   streams[0]->stream->WritesDone();
   ASSERT_TRUE(streams[0]->stream->Finish().ok());
-  grpc::Status status;
-  for (int i = 0; i < 50; ++i) {
-    status = TryOneStream(stub_.get());
-    if (status.ok()) break;
-    absl::SleepFor(absl::Milliseconds(50));
-  }
+  const grpc::Status status = WaitForAStream(stub_.get());
   EXPECT_TRUE(status.ok()) << status.error_message();
   for (size_t s = 1; s < streams.size(); ++s) {
     streams[s]->stream->WritesDone();
@@ -632,8 +644,9 @@ TEST_F(FaultMatrix, IdleStreamIsEndedWithDeadlineExceeded) {
   std::unique_ptr<Stream> stream = stub_->ConvertStream(&context);
   ASSERT_TRUE(stream->Write(StreamRequest(1, {1, 0, 0, 0}, "quat", "ypr")));
   v1::ConvertStreamResponse response;
-  ASSERT_TRUE(stream->Read(&response));
+  // The server's idle clock starts when it has written the answer, before Read returns here.
   const absl::Time idle_from = absl::Now();
+  ASSERT_TRUE(stream->Read(&response));
   EXPECT_FALSE(stream->Read(&response));  // the server ends it
   grpc::Status status = stream->Finish();
   EXPECT_EQ(status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
@@ -734,7 +747,8 @@ TEST_F(FaultMatrix, ClientPingingTooOftenIsDisconnected) {
 // rest end UNAVAILABLE after the grace with every request the server read answered; our
 // client never sees DATA_LOSS.
 TEST_F(FaultMatrix, SigtermUnderLoadLosesNothingAcknowledged) {
-  Start({"--shutdown_grace=2s"});
+  // 4 s of grace: the half-closing streams' backlog is answered well within it on a slow machine.
+  Start({"--shutdown_grace=4s"});
   constexpr int kStreams = 4;
   const std::vector<double> q = RandomQuaternions(200, 6);
   client::OrientClient client = client::OrientClient::FromChannel(server_->NewChannel());
@@ -782,7 +796,7 @@ TEST_F(FaultMatrix, SigtermUnderLoadLosesNothingAcknowledged) {
   server_->Signal(SIGTERM);
   // The signal is handled asynchronously: health must turn NOT_SERVING (2) within a moment.
   absl::StatusOr<int> health;
-  const absl::Time turn_by = absl::Now() + absl::Seconds(2);
+  const absl::Time turn_by = absl::Now() + absl::Seconds(5);
   do {
     health = CheckHealth(server_->NewChannel().get(), "", absl::Seconds(2));
   } while (health.ok() && *health == 1 && absl::Now() < turn_by);

@@ -50,6 +50,17 @@ std::string ReadFile(const std::string& path) {
   return s.str();
 }
 
+// The file at `path` once it holds `text`, or as it is after 10 s.
+std::string WaitForLogText(const std::string& path, const std::string& text) {
+  const absl::Time deadline = absl::Now() + absl::Seconds(10);
+  std::string content = ReadFile(path);
+  while (content.find(text) == std::string::npos && absl::Now() < deadline) {
+    absl::SleepFor(absl::Milliseconds(50));
+    content = ReadFile(path);
+  }
+  return content;
+}
+
 int RawConnect(const std::string& address) {
   const std::string::size_type colon = address.rfind(':');
   int port = 0;
@@ -82,10 +93,9 @@ TEST(Limits, DescriptorExhaustionEndsServingOrExitsWithStatus3) {
     const int fd = RawConnect((*server)->address());
     if (fd >= 0) fds.push_back(fd);
   }
-  // The kernel completes the handshakes (backlog) whether or not orientd accepts; give its
-  // accept loop time to run into EMFILE.
-  absl::SleepFor(absl::Seconds(2));
-  const std::string during = ReadFile(log);
+  // The kernel completes the handshakes (backlog) whether or not orientd accepts; wait for its
+  // accept loop to run into EMFILE.
+  const std::string during = WaitForLogText(log, "Too many open files");
   for (int fd : fds) close(fd);
 
   // Either orientd exits 3 within the watch's 3 × 0.5 s (plus slack), or it keeps serving.
@@ -122,10 +132,10 @@ TEST(Limits, WithoutTheWatchADeadListenerGoesUnnoticed) {
     const int fd = RawConnect((*server)->address());
     if (fd >= 0) fds.push_back(fd);
   }
-  absl::SleepFor(absl::Seconds(2));
+  const std::string during = WaitForLogText(log, "Too many open files");
   for (int fd : fds) close(fd);
   absl::SleepFor(absl::Seconds(1));
-  ASSERT_THAT(ReadFile(log), HasSubstr("Too many open files"));
+  ASSERT_THAT(during, HasSubstr("Too many open files"));
   absl::StatusOr<int> health = CheckHealth((*server)->NewChannel().get(), "", absl::Seconds(3));
   if (health.ok()) GTEST_SKIP() << "this gRPC accepts again after EMFILE (CVE-2023-4785 fixed)";
   // Still running, yet unreachable: what a supervisor would never see without the watch.
@@ -139,11 +149,11 @@ TEST(Limits, SilentConnectionIsClosedAfterTheHandshakeTimeout) {
   absl::StatusOr<std::unique_ptr<OrientdProcess>> server =
       OrientdProcess::Start({"--handshake_timeout=1s"});
   ASSERT_TRUE(server.ok()) << server.status();
+  const absl::Time start = absl::Now();  // before connect: the server's clock starts at accept
   const int fd = RawConnect((*server)->address());
   ASSERT_GE(fd, 0);
   timeval wait = {10, 0};  // the test's bound: well past the 1 s
   setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &wait, sizeof(wait));
-  const absl::Time start = absl::Now();
   char buf[256];
   ssize_t n;
   do {

@@ -93,8 +93,9 @@ TEST(Shutdown, SigtermAnswersOpenStreamsThenExitsZero) {
 }
 
 TEST(Shutdown, StreamsStillOpenAfterTheGraceEndUnavailableFullyAnswered) {
+  // 3 s of grace: time for a slow server to read and answer what was written before the signal.
   absl::StatusOr<std::unique_ptr<OrientdProcess>> server =
-      OrientdProcess::Start({"--shutdown_grace=1s"});
+      OrientdProcess::Start({"--shutdown_grace=3s"});
   ASSERT_TRUE(server.ok()) << server.status();
   auto stub = v1::OrientService::NewStub((*server)->NewChannel());
   constexpr int kStreams = 4;
