@@ -2,7 +2,8 @@
 // same messages with nothing converted) on loopback ports of their own, and measures both
 // alternately, A B A B, in the same run:
 //   stream    batches of B samples over K concurrent ConvertStreams, pipelined: samples/s
-//   pingpong  one stream, one message in flight: latency p50 and p99
+//   pingpong  one stream, one message in flight: latency p50 and p99 (the two servers take
+//             turns message by message)
 //   unary     K threads of Convert calls: calls/s and samples/s
 // Each conversion is quat@ned → quat@ros, so requests and responses have the same size on
 // both servers. Every loop is bounded by --seconds and talks to 127.0.0.1 only.
@@ -18,6 +19,8 @@
 #include <random>
 #include <string>
 #include <thread>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include <grpcpp/grpcpp.h>
@@ -137,39 +140,65 @@ Result Stream(const std::string& address, int batch, int streams, double seconds
   return {received.load() / elapsed, 0, 0};
 }
 
-// One stream, one message in flight.
-Result PingPong(const std::string& address, int batch, double seconds) {
-  auto stub = OrientService::NewStub(Connect(address));
+// p50 and p99 of `latencies_us` (sorted here) into `r`.
+void SetPercentiles(std::vector<double>* latencies_us, Result* r) {
+  if (latencies_us->empty()) return;
+  std::sort(latencies_us->begin(), latencies_us->end());
+  const size_t n = latencies_us->size();
+  r->p50_us = (*latencies_us)[n / 2];
+  r->p99_us = (*latencies_us)[std::min(n - 1, n * 99 / 100)];
+}
+
+// One message in flight on one stream to each server, taking turns message by message: both
+// see the same moments of the machine's noise, which moves a p50 of tens of microseconds by
+// a fifth between runs on this VM. Returns {orientd, echo}.
+std::pair<Result, Result> PingPong(const std::string& orient_address,
+                                   const std::string& echo_address, int batch, double seconds) {
+  struct Side {
+    std::unique_ptr<OrientService::Stub> stub;
+    grpc::ClientContext context;
+    std::unique_ptr<grpc::ClientReaderWriter<ConvertStreamRequest, ConvertStreamResponse>> rw;
+    std::vector<double> latencies_us;
+    int64_t samples = 0;
+    bool ok = true;
+  };
   const std::vector<double> values = RandomQuaternions(batch);
-  grpc::ClientContext context;
-  auto rw = stub->ConvertStream(&context);
+  Side sides[2];
+  const std::string* addresses[2] = {&orient_address, &echo_address};
+  for (int i = 0; i < 2; ++i) {
+    sides[i].stub = OrientService::NewStub(Connect(*addresses[i]));
+    sides[i].context.set_deadline(Deadline(seconds));
+    sides[i].rw = sides[i].stub->ConvertStream(&sides[i].context);
+  }
   ConvertStreamRequest request;
   FillRequest(values, &request);
-  SetSpecs(&request);
   ConvertStreamResponse response;
-  std::vector<double> latencies_us;
-  int64_t samples = 0;
   const auto start = Clock::now();
   const Clock::time_point stop = start + Span(seconds);
-  for (uint64_t seq = 1; seq == 1 || (Clock::now() < stop && latencies_us.size() < 10000000);
-       ++seq) {
+  for (uint64_t seq = 1; seq == 1 || (Clock::now() < stop && seq <= 10000000); ++seq) {
+    if (seq == 1) SetSpecs(&request);
     request.set_sequence(seq);
-    const auto t0 = Clock::now();
-    if (!rw->Write(request) || !rw->Read(&response)) break;
-    latencies_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
-    samples += response.result().sample_count();
+    for (Side& side : sides) {
+      if (!side.ok) continue;
+      const auto t0 = Clock::now();
+      side.ok = side.rw->Write(request) && side.rw->Read(&response);
+      if (!side.ok) continue;
+      side.latencies_us.push_back(
+          std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+      side.samples += response.result().sample_count();
+    }
     if (seq == 1) request.clear_from(), request.clear_to();
+    if (!sides[0].ok && !sides[1].ok) break;
   }
-  rw->WritesDone();
-  rw->Finish();
   const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
-  Result r{samples / elapsed, 0, 0};
-  if (!latencies_us.empty()) {
-    std::sort(latencies_us.begin(), latencies_us.end());
-    r.p50_us = latencies_us[latencies_us.size() / 2];
-    r.p99_us = latencies_us[std::min(latencies_us.size() - 1, latencies_us.size() * 99 / 100)];
+  Result results[2];
+  for (int i = 0; i < 2; ++i) {
+    sides[i].rw->WritesDone();
+    sides[i].rw->Finish();
+    results[i].samples_per_s = sides[i].samples / elapsed;
+    SetPercentiles(&sides[i].latencies_us, &results[i]);
   }
-  return r;
+  return {results[0], results[1]};
 }
 
 // K threads of unary calls.
@@ -205,7 +234,6 @@ Result Unary(const std::string& address, int batch, int threads_n, double second
 
 Result Measure(const std::string& mode, const std::string& address, int batch, int streams,
                double seconds) {
-  if (mode == "pingpong") return PingPong(address, batch, seconds);
   if (mode == "unary") return Unary(address, batch, streams, seconds);
   return Stream(address, batch, streams, seconds);
 }
@@ -252,36 +280,46 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (!json) {
-    std::printf("%-9s %6s %7s %16s %16s %7s %18s %18s\n", "mode", "batch", "streams",
+    std::printf("%-9s %6s %7s %16s %16s %7s %18s %18s %9s\n", "mode", "batch", "streams",
                 "orient samples/s", "echo samples/s", "ratio", "orient p50/p99 us",
-                "echo p50/p99 us");
+                "echo p50/p99 us", "p50 ratio");
   }
   int failures = 0;
   for (const absl::string_view mode : absl::StrSplit(absl::GetFlag(FLAGS_modes), ',')) {
     const std::string m(mode);
     for (int b : batches) {
       for (int k : (m == "pingpong" ? std::vector<int>{1} : streams)) {
-        // A B A B …: the same conditions for both, round after round.
+        // A B A B …: the same conditions for both, round after round (ping-pong takes turns
+        // message by message within each round).
         const bool latency = m == "pingpong";
-        Result a = Measure(m, orient.address(), b, k, seconds);
-        Result e = Measure(m, echo.address(), b, k, seconds);
-        for (int r = 1; r < rounds; ++r) {
-          a = Best(a, Measure(m, orient.address(), b, k, seconds), latency);
-          e = Best(e, Measure(m, echo.address(), b, k, seconds), latency);
+        Result a, e;
+        for (int r = 0; r < rounds; ++r) {
+          Result round_a, round_e;
+          if (latency) {
+            std::tie(round_a, round_e) = PingPong(orient.address(), echo.address(), b, seconds);
+          } else {
+            round_a = Measure(m, orient.address(), b, k, seconds);
+            round_e = Measure(m, echo.address(), b, k, seconds);
+          }
+          a = r == 0 ? round_a : Best(a, round_a, latency);
+          e = r == 0 ? round_e : Best(e, round_e, latency);
         }
         if (a.samples_per_s == 0 || e.samples_per_s == 0) ++failures;
         const double ratio = e.samples_per_s > 0 ? a.samples_per_s / e.samples_per_s : 0;
+        // Latency: orientd's p50 over echo's (the goal is at most 1.15); 0 without latencies.
+        const double p50_ratio = e.p50_us > 0 ? a.p50_us / e.p50_us : 0;
         if (json) {
           std::printf(
               "{\"mode\": \"%s\", \"batch\": %d, \"streams\": %d, \"orient_samples_per_s\": "
               "%.0f, \"echo_samples_per_s\": %.0f, \"ratio\": %.3f, \"orient_p50_us\": %.1f, "
-              "\"orient_p99_us\": %.1f, \"echo_p50_us\": %.1f, \"echo_p99_us\": %.1f}\n",
+              "\"orient_p99_us\": %.1f, \"echo_p50_us\": %.1f, \"echo_p99_us\": %.1f, "
+              "\"p50_ratio\": %.3f}\n",
               m.c_str(), b, k, a.samples_per_s, e.samples_per_s, ratio, a.p50_us, a.p99_us, e.p50_us,
-              e.p99_us);
+              e.p99_us, p50_ratio);
         } else {
-          std::printf("%-9s %6d %7d %16.0f %16.0f %7.3f %8.1f/%-9.1f %8.1f/%-9.1f\n", m.c_str(),
-                      b, k, a.samples_per_s, e.samples_per_s, ratio, a.p50_us, a.p99_us,
-                      e.p50_us, e.p99_us);
+          std::printf("%-9s %6d %7d %16.0f %16.0f %7.3f %8.1f/%-9.1f %8.1f/%-9.1f %9.3f\n",
+                      m.c_str(), b, k, a.samples_per_s, e.samples_per_s, ratio, a.p50_us,
+                      a.p99_us, e.p50_us, e.p99_us, p50_ratio);
         }
         std::fflush(stdout);
       }
