@@ -69,28 +69,29 @@ def test_result_arrays_of_a_message_merged_from_pieces(rng):
     assert values.shape == (4, 3) and not gimbal.any()
 
 
-def test_parse_stream_response_gives_the_message_and_its_packed_fields(rng):
-    response = convert_pb2.ConvertStreamResponse(sequence=9, source_id="imu")
+def _stream_response(result):
+    response = convert_pb2.ConvertStreamResponse(sequence=9, source_id="imu", result=result)
+    response.summary.samples_in = 10
+    return response
+
+
+def _convert_response(result):
+    response = convert_pb2.ConvertResponse(result=result)
+    response.conversion.output_width = 3
+    return response
+
+
+# Convert's result is field 2, the stream's field 3: each view reads its own.
+@pytest.mark.parametrize("make,parse", [(_stream_response, _wire.parse_stream_response),
+                                        (_convert_response, _wire.parse_convert_response)])
+def test_parsers_give_the_message_and_its_packed_fields(rng, make, parse):
     values = rng.normal(size=30).tolist()
     gimbal = [True, False] * 5
-    response.result.CopyFrom(_result(values, gimbal, 10))
-    response.summary.samples_in = 10
-    message, packed = _wire.parse_stream_response(response.SerializeToString())
+    response = make(_result(values, gimbal, 10))
+    message, packed = parse(response.SerializeToString())
     assert message == response
-    got_values, got_gimbal = _wire.result_arrays(message.result, 3, packed)
-    np.testing.assert_array_equal(got_values.ravel(), np.array(values))
-    np.testing.assert_array_equal(got_gimbal, np.array(gimbal))
-
-
-def test_parse_convert_response_gives_the_message_and_its_packed_fields(rng):
-    # Convert's result is field 2, the stream's field 3: each view reads its own.
-    response = convert_pb2.ConvertResponse()
-    values = rng.normal(size=12).tolist()
-    gimbal = [False, True, True, False]
-    response.result.CopyFrom(_result(values, gimbal, 4))
-    response.conversion.output_width = 3
-    message, packed = _wire.parse_convert_response(response.SerializeToString())
-    assert message == response
+    # The view itself holds the values (result_arrays would mask a wrong one by its slow route).
+    assert np.frombuffer(packed.values, dtype="<f8").tolist() == values
     got_values, got_gimbal = _wire.result_arrays(message.result, 3, packed)
     np.testing.assert_array_equal(got_values.ravel(), np.array(values))
     np.testing.assert_array_equal(got_gimbal, np.array(gimbal))
