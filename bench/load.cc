@@ -1,6 +1,7 @@
 // orient_load: the service benchmark. Starts orientd and the echo baseline (orient_echo, the
 // same messages with nothing converted) on loopback ports of their own, and measures both
-// alternately, A B A B, in the same run:
+// alternately, A B then B A, round after round in the same run (--rounds; medians reported,
+// each ratio the median of the rounds' own ratios):
 //   stream    batches of B samples over K concurrent ConvertStreams, pipelined: samples/s
 //   pingpong  one stream, one message in flight: latency p50 and p99 (the two servers take
 //             turns message by message)
@@ -39,11 +40,13 @@ ABSL_FLAG(std::string, echo, ORIENT_LOAD_ECHO, "Path of the orient_echo baseline
 ABSL_FLAG(int, batch, 0, "Samples per message; 0 runs 1, 16, 256 and 4096.");
 ABSL_FLAG(int, streams, 0, "Concurrent streams (or unary threads); 0 runs 1 and 8.");
 ABSL_FLAG(double, seconds, 2.0, "Length of each measurement, per server and round.");
-ABSL_FLAG(int, rounds, 2,
-          "A B rounds per measurement; the best of them counts for each server (the VM's "
-          "noise moves single rounds by tens of percent).");
+ABSL_FLAG(int, rounds, 3,
+          "Rounds per measurement, each measuring both servers (A B, then B A, …); the figures "
+          "are medians over the rounds and the ratios medians of each round's own ratio (the "
+          "VM's noise moves single rounds by tens of percent).");
 ABSL_FLAG(std::string, modes, "stream,pingpong,unary", "Which measurements, comma-separated.");
 ABSL_FLAG(bool, json, false, "One JSON object per measurement instead of a table.");
+ABSL_FLAG(bool, verbose, false, "Each round's figures on stderr as well.");
 ABSL_FLAG(bool, tune_malloc, true,
           "The malloc settings of server/malloc_tuning.h in this client and both servers "
           "(false: glibc's defaults in all three).");
@@ -238,12 +241,43 @@ Result Measure(const std::string& mode, const std::string& address, int batch, i
   return Stream(address, batch, streams, seconds);
 }
 
-// The better of two rounds: more throughput; for ping-pong the lower p50 (with its p99).
-// A round that got nothing back has no p50: it never wins.
-Result Best(const Result& a, const Result& b, bool latency) {
-  if (a.samples_per_s == 0 || b.samples_per_s == 0) return a.samples_per_s > 0 ? a : b;
-  if (latency) return a.p50_us <= b.p50_us ? a : b;
-  return a.samples_per_s >= b.samples_per_s ? a : b;
+// The median of `v` (the mean of the middle two for an even count); 0 if empty.
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+}
+
+// What the rounds of one measurement give: each figure the median over the rounds, and the
+// ratios the medians of each round's own ratio, since the two servers of one round share its
+// moment of the machine's noise (single rounds here move by a factor of two at B = 4096,
+// K = 8, for both servers alike).
+struct Summary {
+  Result orient, echo;
+  double ratio = 0, p50_ratio = 0;
+  bool failed = false;  // a round got nothing back from one of the servers
+};
+
+Summary Summarize(const std::vector<Result>& a, const std::vector<Result>& e) {
+  Summary out;
+  std::vector<double> a_rate, e_rate, a_p50, e_p50, a_p99, e_p99, ratios, p50_ratios;
+  for (size_t r = 0; r < a.size(); ++r) {
+    if (a[r].samples_per_s == 0 || e[r].samples_per_s == 0) out.failed = true;
+    a_rate.push_back(a[r].samples_per_s);
+    e_rate.push_back(e[r].samples_per_s);
+    a_p50.push_back(a[r].p50_us);
+    e_p50.push_back(e[r].p50_us);
+    a_p99.push_back(a[r].p99_us);
+    e_p99.push_back(e[r].p99_us);
+    if (e[r].samples_per_s > 0) ratios.push_back(a[r].samples_per_s / e[r].samples_per_s);
+    if (e[r].p50_us > 0) p50_ratios.push_back(a[r].p50_us / e[r].p50_us);
+  }
+  out.orient = {Median(a_rate), Median(a_p50), Median(a_p99)};
+  out.echo = {Median(e_rate), Median(e_p50), Median(e_p99)};
+  out.ratio = Median(ratios);
+  out.p50_ratio = Median(p50_ratios);  // 0 without latencies
+  return out;
 }
 
 }  // namespace
@@ -289,37 +323,42 @@ int main(int argc, char** argv) {
     const std::string m(mode);
     for (int b : batches) {
       for (int k : (m == "pingpong" ? std::vector<int>{1} : streams)) {
-        // A B A B …: the same conditions for both, round after round (ping-pong takes turns
-        // message by message within each round).
+        // A B, B A, A B …: the same conditions for both, round after round, neither always
+        // first (ping-pong takes turns message by message within each round).
         const bool latency = m == "pingpong";
-        Result a, e;
+        std::vector<Result> a(rounds), e(rounds);
         for (int r = 0; r < rounds; ++r) {
-          Result round_a, round_e;
           if (latency) {
-            std::tie(round_a, round_e) = PingPong(orient.address(), echo.address(), b, seconds);
+            std::tie(a[r], e[r]) = PingPong(orient.address(), echo.address(), b, seconds);
+          } else if (r % 2 == 0) {
+            a[r] = Measure(m, orient.address(), b, k, seconds);
+            e[r] = Measure(m, echo.address(), b, k, seconds);
           } else {
-            round_a = Measure(m, orient.address(), b, k, seconds);
-            round_e = Measure(m, echo.address(), b, k, seconds);
+            e[r] = Measure(m, echo.address(), b, k, seconds);
+            a[r] = Measure(m, orient.address(), b, k, seconds);
           }
-          a = r == 0 ? round_a : Best(a, round_a, latency);
-          e = r == 0 ? round_e : Best(e, round_e, latency);
+          if (absl::GetFlag(FLAGS_verbose)) {
+            std::fprintf(stderr, "%s B=%d K=%d round %d: orientd %.0f/s p50 %.1f us, echo %.0f/s "
+                         "p50 %.1f us\n", m.c_str(), b, k, r + 1, a[r].samples_per_s,
+                         a[r].p50_us, e[r].samples_per_s, e[r].p50_us);
+          }
         }
-        if (a.samples_per_s == 0 || e.samples_per_s == 0) ++failures;
-        const double ratio = e.samples_per_s > 0 ? a.samples_per_s / e.samples_per_s : 0;
-        // Latency: orientd's p50 over echo's (the goal is at most 1.15); 0 without latencies.
-        const double p50_ratio = e.p50_us > 0 ? a.p50_us / e.p50_us : 0;
+        const Summary sum = Summarize(a, e);
+        if (sum.failed) ++failures;
         if (json) {
           std::printf(
               "{\"mode\": \"%s\", \"batch\": %d, \"streams\": %d, \"orient_samples_per_s\": "
               "%.0f, \"echo_samples_per_s\": %.0f, \"ratio\": %.3f, \"orient_p50_us\": %.1f, "
               "\"orient_p99_us\": %.1f, \"echo_p50_us\": %.1f, \"echo_p99_us\": %.1f, "
               "\"p50_ratio\": %.3f}\n",
-              m.c_str(), b, k, a.samples_per_s, e.samples_per_s, ratio, a.p50_us, a.p99_us, e.p50_us,
-              e.p99_us, p50_ratio);
+              m.c_str(), b, k, sum.orient.samples_per_s, sum.echo.samples_per_s, sum.ratio,
+              sum.orient.p50_us, sum.orient.p99_us, sum.echo.p50_us, sum.echo.p99_us,
+              sum.p50_ratio);
         } else {
           std::printf("%-9s %6d %7d %16.0f %16.0f %7.3f %8.1f/%-9.1f %8.1f/%-9.1f %9.3f\n",
-                      m.c_str(), b, k, a.samples_per_s, e.samples_per_s, ratio, a.p50_us,
-                      a.p99_us, e.p50_us, e.p99_us, p50_ratio);
+                      m.c_str(), b, k, sum.orient.samples_per_s, sum.echo.samples_per_s,
+                      sum.ratio, sum.orient.p50_us, sum.orient.p99_us, sum.echo.p50_us,
+                      sum.echo.p99_us, sum.p50_ratio);
         }
         std::fflush(stdout);
       }

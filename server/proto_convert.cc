@@ -16,6 +16,16 @@
 namespace orient::server {
 namespace {
 
+// `field` holding `n` elements for the caller to overwrite, every one: after the result's
+// Clear() it keeps its capacity, and this skips the zeroing pass Resize would make over it.
+template <typename T>
+T* SizeForOverwrite(google::protobuf::RepeatedField<T>* field, int n) {
+  field->Clear();
+  field->Reserve(n);
+  field->AddNAlreadyReserved(n);
+  return field->mutable_data();
+}
+
 // `prefix: message`, same code.
 absl::Status Prefixed(absl::string_view prefix, const absl::Status& status) {
   return absl::Status(status.code(), absl::StrCat(prefix, ": ", status.message()));
@@ -407,23 +417,26 @@ absl::Status BatchConverter::ConvertStream(
     result->Clear();  // keeps every repeated field's capacity
     result->set_sample_count(n);
     result->set_output_count(static_cast<uint32_t>(n));
-    result->mutable_values()->Resize(n * m, 0.0);
+    // Every value is written by ProcessInPlace (ConvertBatch: NaN for a bad sample).
+    double* out = SizeForOverwrite(result->mutable_values(), n * m);
     status_.resize(n);  // written by ProcessInPlace
     stream_out_.gaps.clear();
-    ORIENT_RETURN_IF_ERROR(stream->ProcessInPlace(
-        values, timestamps, absl::MakeSpan(result->mutable_values()->mutable_data(), n * m),
-        absl::MakeSpan(status_.data(), n), &stream_out_.gaps));
+    const int64_t errors_before = stream->summary().errors();
+    ORIENT_RETURN_IF_ERROR(stream->ProcessInPlace(values, timestamps, absl::MakeSpan(out, n * m),
+                                                  absl::MakeSpan(status_.data(), n),
+                                                  &stream_out_.gaps));
     if (HasGimbalFlags(converter.to().representation)) {
-      result->mutable_gimbal_lock()->Resize(n, false);
-      bool* flags = result->mutable_gimbal_lock()->mutable_data();
+      bool* flags = SizeForOverwrite(result->mutable_gimbal_lock(), n);
       for (int i = 0; i < n; ++i) flags[i] = status_[i].ok() && status_[i].gimbal_lock;
     }
     *result->mutable_timestamps_ns() = batch.timestamps_ns();
+    // The stream counted this batch's errors: most batches have none to list.
+    if (stream->summary().errors() > errors_before) AddErrors(converter, n, result);
   } else {
     ORIENT_RETURN_IF_ERROR(stream->Process(values, timestamps, &stream_out_));
     CopyResampled(stream_out_, converter, n, result);
+    AddErrors(converter, n, result);
   }
-  AddErrors(converter, n, result);
   gaps->Clear();
   for (const Gap& g : stream_out_.gaps) {
     v1::StreamGap* wire = gaps->Add();
@@ -465,16 +478,15 @@ absl::Status BatchConverter::Convert(const Converter& converter, const v1::Sampl
   result->Clear();
   result->set_sample_count(n);
   result->set_output_count(static_cast<uint32_t>(n));
-  google::protobuf::RepeatedField<double>* out = result->mutable_values();
-  out->Resize(n * m, 0.0);
-  status_.resize(n);  // ConvertBatch writes every status (it starts them at the default)
+  // ConvertBatch writes every value (NaN for a bad sample) and every status.
+  double* out = SizeForOverwrite(result->mutable_values(), n * m);
+  status_.resize(n);
   ORIENT_RETURN_IF_ERROR(converter.ConvertBatch(
-      absl::MakeConstSpan(batch.values().data(), value_count),
-      absl::MakeSpan(out->mutable_data(), n * m), absl::MakeSpan(status_.data(), n)));
+      absl::MakeConstSpan(batch.values().data(), value_count), absl::MakeSpan(out, n * m),
+      absl::MakeSpan(status_.data(), n)));
 
   if (HasGimbalFlags(converter.to().representation)) {
-    result->mutable_gimbal_lock()->Resize(n, false);
-    bool* gimbal = result->mutable_gimbal_lock()->mutable_data();
+    bool* gimbal = SizeForOverwrite(result->mutable_gimbal_lock(), n);
     for (int i = 0; i < n; ++i) gimbal[i] = status_[i].gimbal_lock;
   }
   AddErrors(converter, n, result);

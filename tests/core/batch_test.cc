@@ -165,6 +165,36 @@ TEST(Batch, BadSamplesAmongGoodOnesGetTheScalarStatus) {
   EXPECT_LE(WorstDifference("matrix:orthonormalize", "quat", m), kScalarReferenceTol);
 }
 
+// The server sizes its response buffers without zeroing them (proto_convert.cc): every
+// output value, a bad sample's NaN included, must be written by ConvertBatch itself.
+TEST(Batch, EveryOutputValueIsWrittenGoodSampleOrBad) {
+  SeededRandom rng(65);
+  std::vector<double> q = RandomQuaternions(rng, 2 * internal::kTile + 3);
+  q[4] = NAN;                        // sample 1
+  q[4 * 9 + 0] = q[4 * 9 + 1] = q[4 * 9 + 2] = q[4 * 9 + 3] = 0;  // sample 9: zero
+  q[4 * 20 + 2] = INFINITY;          // sample 20, in the second tile
+  const size_t n = q.size() / 4;
+  for (const char* to : {"quat", "quat:xyzw", "ypr", "rpy:deg", "euler:ZXZ", "euler:xyz",
+                         "matrix", "matrix:colmajor", "axisangle", "rotvec", "mrp",
+                         "quat@ros", "ypr:passive@unity"}) {
+    const bool framed = std::string(to).find('@') != std::string::npos;
+    const absl::StatusOr<Converter> c = Converter::Create(framed ? "quat@ned" : "quat", to);
+    ASSERT_THAT(c, IsOk()) << to;
+    const double sentinel = 1234.5;  // no output of any representation can be this
+    std::vector<double> out(n * c->output_width(), sentinel);
+    std::vector<SampleStatus> status(n);
+    ASSERT_THAT(c->ConvertBatch(q, absl::MakeSpan(out), absl::MakeSpan(status)), IsOk());
+    for (size_t i = 0; i < out.size(); ++i) {
+      ASSERT_NE(out[i], sentinel) << to << ": value " << i << " (sample "
+                                  << i / c->output_width() << ") was not written";
+    }
+    for (size_t i : {size_t{1}, size_t{9}, size_t{20}}) {
+      EXPECT_FALSE(status[i].ok()) << to << " sample " << i;
+      EXPECT_TRUE(std::isnan(out[i * c->output_width()])) << to << " sample " << i;
+    }
+  }
+}
+
 TEST(Batch, TilesAndTailsGiveTheSameResultAsOneSampleAtATime) {
   SeededRandom rng(64);
   for (int n : {1, 7, internal::kTile - 1, internal::kTile, internal::kTile + 1, 1000}) {
