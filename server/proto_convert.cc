@@ -16,8 +16,8 @@
 namespace orient::server {
 namespace {
 
-// `field` holding `n` elements for the caller to overwrite, every one: after the result's
-// Clear() it keeps its capacity, and this skips the zeroing pass Resize would make over it.
+// `field` holding `n` elements for the caller to overwrite, every one. Clear() keeps the
+// capacity of earlier batches; unlike Resize, nothing is zeroed only to be overwritten.
 template <typename T>
 T* SizeForOverwrite(google::protobuf::RepeatedField<T>* field, int n) {
   field->Clear();

@@ -156,7 +156,8 @@ def result_arrays(
 ) -> Tuple[np.ndarray, np.ndarray]:
     """Returns the result's values as an (M, m) array (NaN rows for rejected samples) and its
     M gimbal-lock flags (all False when the output is not Euler angles). ``packed``: the
-    result's packed fields from parse_stream_response, if the caller has them."""
+    result's packed fields from parse_stream_response or parse_convert_response, if the
+    caller has them."""
     n = output_count(result)
     if packed is None:
         packed = _BatchResultPacked.FromString(result.SerializeToString())
