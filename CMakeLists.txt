@@ -13,8 +13,9 @@ endif()
 
 # Warnings for our own targets only (not for generated code or dependencies).
 add_library(orient_warnings INTERFACE)
-target_compile_options(orient_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
-add_library(orient::warnings ALIAS orient_warnings)
+# A switch over one of our enums that misses a value is an error, so adding a value (a sample
+# error kind, a representation) cannot leave a table behind.
+target_compile_options(orient_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Werror=switch)
 
 # Sanitizer build (`make test-sanitize`, build dir build-sanitize): ASan + UBSan, with
 # float-divide-by-zero and float-cast-overflow, every report fatal. It instruments everything
@@ -43,6 +44,7 @@ find_package(absl CONFIG REQUIRED)
 
 include(CTest)
 
+add_subdirectory(base)
 add_subdirectory(core)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/proto/CMakeLists.txt)
   add_subdirectory(proto)

@@ -4,12 +4,13 @@ find_package(benchmark REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 add_library(orient_bench_plain STATIC plain_kernels.cc)
-target_link_libraries(orient_bench_plain PRIVATE orient::core orient::warnings)
+target_include_directories(orient_bench_plain PUBLIC ${PROJECT_SOURCE_DIR})  # bench/plain_kernels.h
+target_link_libraries(orient_bench_plain PRIVATE Orient::core_internal orient_warnings)
 target_compile_options(orient_bench_plain PRIVATE -O3 -fno-math-errno -fno-trapping-math)
 
 add_executable(orient_core_bench core_bench.cc)
-target_link_libraries(orient_core_bench PRIVATE orient::core orient_bench_plain Eigen3::Eigen
-                      benchmark::benchmark orient::warnings)
+target_link_libraries(orient_core_bench PRIVATE Orient::core_internal orient_bench_plain Eigen3::Eigen
+                      benchmark::benchmark orient_warnings)
 
 if(BUILD_TESTING)
   # Not a timing check: proves every benchmark still runs.
@@ -25,22 +26,23 @@ endif()
 # The service benchmark: orient_load drives orientd and the echo baseline orient_echo.
 if(TARGET orientd)
   add_executable(orient_echo echo_server.cc)
-  target_include_directories(orient_echo PRIVATE ${PROJECT_SOURCE_DIR})  # server/malloc_tuning.h
-  target_link_libraries(orient_echo PRIVATE orient::proto absl::flags absl::flags_parse
-                        orient::warnings)
+  # orient/server/malloc_tuning.h (header only)
+  target_include_directories(orient_echo PRIVATE ${PROJECT_SOURCE_DIR}/server/include)
+  target_link_libraries(orient_echo PRIVATE Orient::proto absl::flags absl::flags_parse
+                        orient_warnings)
   add_executable(orient_load load.cc)
-  target_include_directories(orient_load PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(orient_load PRIVATE orient::proto absl::flags absl::flags_parse
-                        absl::flags_usage absl::str_format absl::strings orient::warnings)
+  target_include_directories(orient_load PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/server/include)
+  target_link_libraries(orient_load PRIVATE Orient::proto absl::flags absl::flags_parse
+                        absl::flags_usage absl::str_format absl::strings orient_warnings)
   target_compile_definitions(orient_load PRIVATE
     ORIENT_LOAD_ORIENTD="$<TARGET_FILE:orientd>" ORIENT_LOAD_ECHO="$<TARGET_FILE:orient_echo>")
   add_dependencies(orient_load orientd orient_echo)
   # The soak: bounded load with orientd's RSS over time (docs/reliability.md).
   add_executable(orient_soak soak.cc)
-  target_include_directories(orient_soak PRIVATE ${PROJECT_SOURCE_DIR})  # bench/server_process.h
-  target_link_libraries(orient_soak PRIVATE orient::proto absl::flags absl::flags_parse
+  target_include_directories(orient_soak PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/server/include)
+  target_link_libraries(orient_soak PRIVATE Orient::proto absl::flags absl::flags_parse
                         absl::flags_usage absl::str_format absl::strings absl::synchronization
-                        orient::warnings)
+                        orient_warnings)
   target_compile_definitions(orient_soak PRIVATE ORIENT_SOAK_ORIENTD="$<TARGET_FILE:orientd>")
   add_dependencies(orient_soak orientd)
   if(BUILD_TESTING)

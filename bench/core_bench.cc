@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "bench/plain_kernels.h"
-#include "core/convert.h"
-#include "core/internal/batch.h"
+#include "orient/core/convert.h"
+#include "internal/batch.h"
 
 namespace {
 

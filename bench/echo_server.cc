@@ -15,7 +15,7 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "orient/v1/orient_service.grpc.pb.h"
-#include "server/malloc_tuning.h"
+#include "orient/server/malloc_tuning.h"
 
 ABSL_FLAG(std::string, listen, "127.0.0.1:0", "Address to listen on (loopback by default).");
 ABSL_FLAG(bool, tune_malloc, true, "The same malloc settings as orientd's --tune_malloc.");

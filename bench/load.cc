@@ -33,7 +33,7 @@
 #include "absl/strings/str_split.h"
 #include "bench/server_process.h"
 #include "orient/v1/orient_service.grpc.pb.h"
-#include "server/malloc_tuning.h"
+#include "orient/server/malloc_tuning.h"
 
 ABSL_FLAG(std::string, orientd, ORIENT_LOAD_ORIENTD, "Path of the orientd binary.");
 ABSL_FLAG(std::string, echo, ORIENT_LOAD_ECHO, "Path of the orient_echo baseline binary.");
@@ -48,7 +48,7 @@ ABSL_FLAG(std::string, modes, "stream,pingpong,unary", "Which measurements, comm
 ABSL_FLAG(bool, json, false, "One JSON object per measurement instead of a table.");
 ABSL_FLAG(bool, verbose, false, "Each round's figures on stderr as well.");
 ABSL_FLAG(bool, tune_malloc, true,
-          "The malloc settings of server/malloc_tuning.h in this client and both servers "
+          "The malloc settings of orient/server/malloc_tuning.h in this client and both servers "
           "(false: glibc's defaults in all three).");
 
 namespace {

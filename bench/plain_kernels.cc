@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "core/internal/simd_math.h"
+#include "internal/simd_math.h"
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define ORIENT_BENCH_KERNEL __attribute__((target_clones("avx512f", "avx2", "default")))

@@ -1,8 +1,8 @@
-# The clients: the `orient` CLI and its small C++ client library (cpp/), the C++ sensor-log
+# The clients: the C++ client library (cpp/), the `orient` CLI (cli/), the C++ sensor-log
 # example (examples/), and the `orient` Python package assembled in ${CMAKE_BINARY_DIR}/python
-# (python/). All of them talk to orientd through orient::proto.
+# (python/). All of them talk to orientd through Orient::proto.
 if(NOT TARGET orient_proto)
-  message(STATUS "client: orient::proto is not available; skipping the clients")
+  message(STATUS "client: Orient::proto is not available; skipping the clients")
   return()
 endif()
 
@@ -17,5 +17,6 @@ find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
 
 add_subdirectory(cpp)
+add_subdirectory(cli)
 add_subdirectory(examples)
 add_subdirectory(python)

@@ -1,4 +1,4 @@
-# orient::proto — the wire contract (package orient.v1), compiled to C++ at build time.
+# Orient::proto — the wire contract (package orient.v1), compiled to C++ at build time.
 # The generated *.pb.* and *.grpc.pb.* files live in the build tree only, never in git.
 # Server, clients and tests link this one target.
 find_package(Protobuf REQUIRED)
@@ -45,7 +45,7 @@ foreach(_proto IN LISTS ORIENT_PROTO_FILES)
 endforeach()
 
 add_library(orient_proto ${_srcs} ${_hdrs})
-add_library(orient::proto ALIAS orient_proto)
+add_library(Orient::proto ALIAS orient_proto)
 # #include "orient/v1/convert.pb.h"
 target_include_directories(orient_proto SYSTEM PUBLIC ${_gen_dir})
 target_link_libraries(orient_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)

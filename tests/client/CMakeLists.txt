@@ -15,14 +15,14 @@ target_compile_definitions(orient_client_testing PUBLIC
 add_dependencies(orient_client_testing orientd orient_cli orient_sensor_log)
 target_link_libraries(orient_client_testing
   PUBLIC absl::status absl::statusor absl::strings absl::time GTest::gtest
-  PRIVATE orient::warnings)
+  PRIVATE orient_warnings)
 
 # Targets are prefixed client_ (each test folder has its own names).
 function(orient_client_test name)
   add_executable(client_${name} ${name}.cc)
   target_link_libraries(client_${name} PRIVATE
-    orient_client_testing orient::cli orient::client orient::core orient::testing
-    GTest::gtest GTest::gmock GTest::gtest_main orient::warnings)
+    orient_client_testing Orient::cli Orient::client Orient::core Orient::testing
+    GTest::gtest GTest::gmock GTest::gtest_main orient_warnings)
   # Each test starts its own orientd; bounded in time, no timing assertions.
   gtest_discover_tests(client_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 180 LABELS client)
 endfunction()

@@ -1,5 +1,5 @@
 // The CLI's CSV reading and writing, without a server.
-#include "client/cpp/csv.h"
+#include "orient/cli/csv.h"
 
 #include <cmath>
 #include <limits>

@@ -3,8 +3,8 @@
 #include <memory>
 #include <string>
 
-#include "client/cpp/orient_client.h"
-#include "client/cpp/status.h"
+#include "orient/client/orient_client.h"
+#include "orient/client/status.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/client/subprocess.h"

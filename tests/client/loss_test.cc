@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
-#include "client/cpp/orient_client.h"
+#include "orient/client/orient_client.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "orient/v1/orient_service.grpc.pb.h"

@@ -1,4 +1,4 @@
-#include "client/cpp/time_column.h"
+#include "orient/cli/time_column.h"
 
 #include <cstdint>
 #include <limits>

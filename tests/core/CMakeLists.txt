@@ -3,8 +3,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 function(orient_core_test name)
   add_executable(${name} ${name}.cc)
-  target_link_libraries(${name} PRIVATE orient::core orient::testing Eigen3::Eigen
-                        GTest::gtest GTest::gmock GTest::gtest_main orient::warnings)
+  target_link_libraries(${name} PRIVATE Orient::core Orient::testing Eigen3::Eigen
+                        GTest::gtest GTest::gmock GTest::gtest_main orient_warnings)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -17,3 +17,5 @@ orient_core_test(spec_test)
 orient_core_test(convert_test)
 orient_core_test(stream_test)
 orient_core_test(batch_test)
+# The batch kernels against their scalar reference: white-box.
+target_link_libraries(batch_test PRIVATE Orient::core_internal)

@@ -1,6 +1,6 @@
-// Tests for core/axis_angle.h: axis–angle, rotation vector and MRP against Eigen's
+// Tests for orient/core/axis_angle.h: axis–angle, rotation vector and MRP against Eigen's
 // AngleAxis, their output ranges (CONVENTIONS.md §3) and their invalid inputs (§4).
-#include "core/axis_angle.h"
+#include "orient/core/axis_angle.h"
 
 #include <array>
 #include <cmath>

@@ -1,15 +1,15 @@
-// The vectorised batch kernels (core/internal/batch.h) held to the scalar reference
-// (core/internal/codec.h, glibc's atan2/sin/cos): every value within 1e-15 of it, the same
+// The vectorised batch kernels (core/src/internal/batch.h) held to the scalar reference
+// (core/src/internal/codec.h, glibc's atan2/sin/cos): every value within 1e-15 of it, the same
 // statuses and gimbal-lock flags, for every representation the kernels take.
-#include "core/internal/batch.h"
+#include "internal/batch.h"
 
 #include <cmath>
 #include <string>
 #include <vector>
 
-#include "core/convert.h"
-#include "core/internal/codec.h"
-#include "core/internal/simd_math.h"
+#include "orient/core/convert.h"
+#include "internal/codec.h"
+#include "internal/simd_math.h"
 #include "gtest/gtest.h"
 #include "tests/testing/matchers.h"
 #include "tests/testing/random.h"

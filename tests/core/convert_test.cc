@@ -1,8 +1,8 @@
-// Tests for core/convert.h, the batch API through text specs: round trips between every pair
+// Tests for orient/core/convert.h, the batch API through text specs: round trips between every pair
 // of representations and options on seeded random rotations (every Euler sequence with
 // TEST_P), the meaning of each option, gimbal-lock flags, and every invalid input of
 // CONVENTIONS.md §4 with its per-sample error, message and unaffected neighbours.
-#include "core/convert.h"
+#include "orient/core/convert.h"
 
 #include <array>
 #include <cmath>
@@ -14,7 +14,7 @@
 #include "Eigen/Geometry"
 #include "absl/strings/str_join.h"
 #include "absl/types/span.h"
-#include "core/rotation_matrix.h"
+#include "orient/core/rotation_matrix.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/matchers.h"

@@ -1,7 +1,7 @@
-// Tests for core/euler.h: the 12 sequences intrinsic and extrinsic against Eigen (AngleAxis
+// Tests for orient/core/euler.h: the 12 sequences intrinsic and extrinsic against Eigen (AngleAxis
 // products and eulerAngles), canonical ranges at their edges, gimbal lock exactly at, inside
 // the band of, and just off the singularity, and the seed's formula (CONVENTIONS.md §6).
-#include "core/euler.h"
+#include "orient/core/euler.h"
 
 #include <algorithm>
 #include <array>

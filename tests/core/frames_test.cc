@@ -1,7 +1,7 @@
-// Tests for core/frames.h (CONVENTIONS.md §5): triads, presets, the frame change
+// Tests for orient/core/frames.h (CONVENTIONS.md §5): triads, presets, the frame change
 // R_b = C_w·R_a·C_bᵀ against an oracle computed from the letters, worked cases (ned → ros,
 // Unity, Unreal, a handedness flip) and that every frame change is a proper rotation.
-#include "core/frames.h"
+#include "orient/core/frames.h"
 
 #include <array>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "Eigen/Geometry"
-#include "core/convert.h"
+#include "orient/core/convert.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/matchers.h"

@@ -1,6 +1,6 @@
-// Tests for core/quaternion.h: construction and validation (CONVENTIONS.md §4), the
+// Tests for orient/core/quaternion.h: construction and validation (CONVENTIONS.md §4), the
 // canonical sign (§3), the Hamilton product and rotation of vectors against Eigen.
-#include "core/quaternion.h"
+#include "orient/core/quaternion.h"
 
 #include <array>
 #include <cmath>

@@ -1,6 +1,6 @@
-// Tests for core/rotation_matrix.h: quaternion <-> matrix against Eigen, row- and
+// Tests for orient/core/rotation_matrix.h: quaternion <-> matrix against Eigen, row- and
 // column-major order, validation (CONVENTIONS.md §4) and the nearest rotation by SVD.
-#include "core/rotation_matrix.h"
+#include "orient/core/rotation_matrix.h"
 
 #include <array>
 #include <cmath>

@@ -1,7 +1,7 @@
-// Tests for core/spec.h: the text spec REPR[:OPTION]...[@FRAME] of CONVENTIONS.md §2 parsed
+// Tests for orient/core/spec.h: the text spec REPR[:OPTION]...[@FRAME] of CONVENTIONS.md §2 parsed
 // and printed back for every representation, option order and frame form, and every error
 // (unknown, repeated, conflicting and misplaced words) with the offending word quoted.
-#include "core/spec.h"
+#include "orient/core/spec.h"
 
 #include <algorithm>
 #include <array>

@@ -1,11 +1,11 @@
 // Tests of slerp.h, continuity.h and stream.h: the per-stream state of issue 5.
-#include "core/stream.h"
+#include "orient/core/stream.h"
 
 #include <cmath>
 #include <vector>
 
-#include "core/continuity.h"
-#include "core/slerp.h"
+#include "orient/core/continuity.h"
+#include "orient/core/slerp.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/matchers.h"

@@ -38,7 +38,7 @@ K8S = REPO / "deploy" / "k8s"
 INSTALL_DEPS = REPO / "scripts" / "install-deps.sh"
 GAME_STREAM = REPO / "client" / "python" / "examples" / "game_stream.py"
 
-# orientd's backstop (server/main.cc): server->Shutdown(grace_end + 5 s) cancels what is left.
+# orientd's backstop (server/src/main.cc): server->Shutdown(grace_end + 5 s) cancels what is left.
 SHUTDOWN_BACKSTOP_S = 5
 # Where the Dockerfile's build stage builds: WORKDIR /src, cmake -B build.
 DOCKER_BUILD_DIR = "/src/build/"

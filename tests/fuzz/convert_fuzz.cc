@@ -1,4 +1,4 @@
-// Fuzz target for Converter::ConvertBatch (core/convert.h) on arbitrary doubles.
+// Fuzz target for Converter::ConvertBatch (orient/core/convert.h) on arbitrary doubles.
 // FuzzedDataProvider picks the two specs (from a list, or as fuzzed text) and the samples
 // (raw doubles, special values, or small numbers that make plausible rotations). Checked,
 // beyond "no crash": one status per sample; every bad sample has NaN outputs and every good
@@ -21,8 +21,8 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/types/span.h"
-#include "core/convert.h"
-#include "core/spec.h"
+#include "orient/core/convert.h"
+#include "orient/core/spec.h"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// Fuzz target for the CLI's CSV reader (client/cpp/csv.h). The first byte chooses the row
+// Fuzz target for the CLI's CSV reader (orient/cli/csv.h). The first byte chooses the row
 // format (width 1..9, time column or not); the rest is the file, read line by line as the
 // CLI does. Checked: no crash; a row parses to exactly `width` values and the time field
 // verbatim, or fails with kInvalidArgument; a parsed row written back by CsvWriter and
@@ -13,7 +13,7 @@
 #include <string>
 
 #include "absl/status/status.h"
-#include "client/cpp/csv.h"
+#include "orient/cli/csv.h"
 
 namespace {
 

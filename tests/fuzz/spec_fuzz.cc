@@ -1,4 +1,4 @@
-// Fuzz target for ParseSpec (core/spec.h): any text either fails with kInvalidArgument or
+// Fuzz target for ParseSpec (orient/core/spec.h): any text either fails with kInvalidArgument or
 // parses to a spec that passes ValidateSpec, whose canonical text parses back to the same
 // spec and prints the same text again (FormatSpec is a fixed point).
 #include <cstddef>
@@ -9,7 +9,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/string_view.h"
-#include "core/spec.h"
+#include "orient/core/spec.h"
 
 namespace {
 

@@ -14,7 +14,7 @@ import pytest
 import orient
 from conftest import Orientd
 
-# logfmt as server/log.h writes it: bare values, or quoted with \" and \\ escaped.
+# logfmt as orient/server/log.h writes it: bare values, or quoted with \" and \\ escaped.
 PAIR = re.compile(r'([a-z_]+)=("(?:[^"\\]|\\.)*"|[^ "]+)')
 
 

@@ -9,13 +9,13 @@ target_compile_definitions(orient_security_testing PRIVATE
   ORIENT_MAKE_TEST_CERTS="${CMAKE_CURRENT_SOURCE_DIR}/make_test_certs.sh")
 target_link_libraries(orient_security_testing
   PUBLIC orient_client_testing gRPC::grpc++ absl::strings absl::time
-  PRIVATE orient::warnings)
+  PRIVATE orient_warnings)
 
 function(orient_security_test name)
   add_executable(security_${name} ${name}.cc)
   target_link_libraries(security_${name} PRIVATE
-    orient_security_testing orient_server_testing orient::client GTest::gtest GTest::gmock
-    GTest::gtest_main orient::warnings)
+    orient_security_testing orient_server_testing Orient::client GTest::gtest GTest::gmock
+    GTest::gtest_main orient_warnings)
   gtest_discover_tests(security_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 180
                        LABELS security)
 endfunction()
@@ -27,6 +27,6 @@ orient_security_test(cli_security_test)
 
 add_executable(security_lib_test security_lib_test.cc)
 target_link_libraries(security_lib_test PRIVATE
-  orient_server_lib GTest::gtest GTest::gmock GTest::gtest_main orient::warnings)
+  orient_server_lib GTest::gtest GTest::gmock GTest::gtest_main orient_warnings)
 gtest_discover_tests(security_lib_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60
                      LABELS security)

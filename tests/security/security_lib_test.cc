@@ -1,12 +1,12 @@
-// The pieces of server/security.h and server/token_auth.h, without a running server.
+// The pieces of orient/server/security.h and orient/server/token_auth.h, without a running server.
 #include <map>
 #include <string>
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "server/flag_file.h"
-#include "server/security.h"
-#include "server/token_auth.h"
+#include "orient/base/flag_file.h"
+#include "orient/server/security.h"
+#include "orient/server/token_auth.h"
 
 namespace orient::server {
 namespace {

@@ -3,9 +3,9 @@
 #include <set>
 #include <string>
 
-#include "core/euler.h"
-#include "core/frames.h"
-#include "core/spec.h"
+#include "orient/core/euler.h"
+#include "orient/core/frames.h"
+#include "orient/core/spec.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "orient/v1/orient_service.grpc.pb.h"

@@ -1,4 +1,4 @@
-// The pieces of server/limits.h, server/listener_watch.h and the registry's stream limit,
+// The pieces of orient/server/limits.h, orient/server/listener_watch.h and the registry's stream limit,
 // without a running orientd.
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -12,9 +12,9 @@
 #include "absl/strings/str_cat.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "server/limits.h"
-#include "server/listener_watch.h"
-#include "server/stream_registry.h"
+#include "orient/server/limits.h"
+#include "orient/server/listener_watch.h"
+#include "orient/server/stream_registry.h"
 
 namespace orient::server {
 namespace {

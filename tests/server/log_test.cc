@@ -1,11 +1,11 @@
-// LogEvent and LogValue (server/log.h): one key=value line per event, values quoted only when
+// LogEvent and LogValue (orient/server/log.h): one key=value line per event, values quoted only when
 // they must be.
 #include <string>
 
 #include "absl/time/time.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "server/log.h"
+#include "orient/server/log.h"
 
 namespace orient::server {
 namespace {

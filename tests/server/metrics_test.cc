@@ -1,4 +1,4 @@
-// Metrics and MetricsServer (server/metrics.h) without a gRPC server: what the service records
+// Metrics and MetricsServer (orient/server/metrics.h) without a gRPC server: what the service records
 // is what the registry exposes, in Prometheus' text format; the HTTP server's address rules.
 #include <memory>
 #include <string>
@@ -8,10 +8,10 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
-#include "core/convert.h"
+#include "orient/core/convert.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "server/metrics.h"
+#include "orient/server/metrics.h"
 
 namespace orient::server {
 namespace {

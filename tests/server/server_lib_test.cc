@@ -7,12 +7,12 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/synchronization/mutex.h"
-#include "core/spec.h"
+#include "orient/core/spec.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "server/proto_convert.h"
-#include "server/status_mapping.h"
-#include "server/work_queue.h"
+#include "orient/server/proto_convert.h"
+#include "orient/server/status_mapping.h"
+#include "orient/server/work_queue.h"
 #include "tests/server/test_util.h"
 
 namespace orient::server {

@@ -15,7 +15,7 @@
 #include "absl/strings/string_view.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
-#include "core/convert.h"
+#include "orient/core/convert.h"
 #include "gtest/gtest.h"
 #include "orient/v1/orient_service.grpc.pb.h"
 #include "tests/server/orientd_process.h"

@@ -2,7 +2,7 @@
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 add_library(orient_testing INTERFACE)
-add_library(orient::testing ALIAS orient_testing)
+add_library(Orient::testing ALIAS orient_testing)
 target_include_directories(orient_testing INTERFACE ${PROJECT_SOURCE_DIR})
-target_link_libraries(orient_testing INTERFACE orient::core Eigen3::Eigen GTest::gtest
+target_link_libraries(orient_testing INTERFACE Orient::core Eigen3::Eigen GTest::gtest
                       GTest::gmock absl::strings absl::str_format)

@@ -24,8 +24,8 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/string_view.h"
-#include "core/euler.h"
-#include "core/quaternion.h"
+#include "orient/core/euler.h"
+#include "orient/core/quaternion.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 

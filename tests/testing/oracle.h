@@ -22,7 +22,7 @@
 #include "Eigen/SVD"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
-#include "core/quaternion.h"
+#include "orient/core/quaternion.h"
 #include "gtest/gtest.h"
 #include "tests/testing/matchers.h"
 #include "tests/testing/random.h"

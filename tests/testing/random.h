@@ -16,7 +16,7 @@
 #include <random>
 #include <string>
 
-#include "core/quaternion.h"
+#include "orient/core/quaternion.h"
 #include "gtest/gtest.h"
 
 namespace orient::testing {

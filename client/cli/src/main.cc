@@ -1,0 +1,453 @@
+// orient: the command-line client of orientd.
+//
+//   orient convert --from=quat@ned --to=rpy:deg@ros --time_column < attitude.csv
+//   orient describe
+//   orient health
+//
+// This file holds only the flags, the subcommand table, help and dispatch; each subcommand
+// lives in its own file (convert_command.h, info_commands.h).
+#include <unistd.h>
+
+#include <algorithm>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/reflection.h"
+#include "absl/flags/usage.h"
+#include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+#include "absl/strings/string_view.h"
+#include "absl/time/time.h"
+#include "orient/cli/convert_command.h"
+#include "orient/cli/exit_codes.h"
+#include "orient/cli/info_commands.h"
+#include "orient/client/orient_client.h"
+#include "orient/client/status.h"
+#include "orient/cli/time_column.h"
+
+ABSL_FLAG(std::string, server, "127.0.0.1:50051",
+          "orientd's address, HOST:PORT, or any gRPC target: dns:///HOST:PORT (every address "
+          "the name resolves to), ipv4:IP:PORT,IP:PORT,...");
+ABSL_FLAG(std::string, lb, "pick_first",
+          "load balancing over the target's addresses: pick_first (one server) or round_robin "
+          "(each call to the next server; one conversion is one stream, so it stays on one "
+          "server)");
+ABSL_FLAG(absl::Duration, timeout, absl::Seconds(10),
+          "deadline of each unary call (describe, health), e.g. 500ms, 10s");
+ABSL_FLAG(std::string, from, "", "the input spec, e.g. quat@ned, euler:ZYX:deg, quat:xyzw@unity");
+ABSL_FLAG(std::string, to, "", "the output spec, e.g. rpy:deg@ros, matrix, rotvec");
+ABSL_FLAG(std::string, input, "-", "the input CSV file; - for stdin");
+ABSL_FLAG(std::string, output, "-", "the output CSV file; - for stdout");
+ABSL_FLAG(bool, time_column, false,
+          "every row starts with a time field: copied to the output untouched, or with "
+          "--time_unit/--resample_hz/--max_gap sent as the timestamp (integer ns unless "
+          "--time_unit says otherwise) and written back in the same unit");
+ABSL_FLAG(std::string, time_unit, "",
+          "with --time_column: the time's unit, s, ms, us or ns (exact decimals, e.g. "
+          "1520530308.19 s); the time is then sent as the sample's timestamp (also with "
+          "--resample_hz or --max_gap, in ns by default)");
+ABSL_FLAG(bool, continuous, false,
+          "continuity: quaternions keep the previous output's sign, Euler angles are unwrapped "
+          "(no jumps of 360 at +-180) and held through gimbal lock");
+ABSL_FLAG(double, resample_hz, 0,
+          "resample at exactly F Hz onto the grid t_k = round(k*1e9/F) ns by slerp (needs "
+          "--time_column); the output rows are the grid rows, each led by its time");
+ABSL_FLAG(double, max_gap, 0,
+          "a step between rows longer than SECONDS is reported as a gap and never resampled "
+          "across (needs --time_column; 0: no limit)");
+ABSL_FLAG(std::string, header, "auto",
+          "auto: the first line is a header if it starts with '#' or holds no number; "
+          "yes: it is one; no: every line is data. A header in gives a header out");
+ABSL_FLAG(std::string, on_error, "fail",
+          "fail: stop at the first bad row, after writing every row before it; skip: report "
+          "each bad row, write the good ones, exit 1 at the end");
+ABSL_FLAG(int, batch_size, 1024, "rows per request of the stream (1 to the server's limit)");
+ABSL_FLAG(absl::Duration, stream_timeout, absl::InfiniteDuration(),
+          "deadline of the whole conversion stream; inf for none");
+ABSL_FLAG(std::string, source_id, "", "an id of the data's source, sent with the stream");
+ABSL_FLAG(std::string, progress, "auto",
+          "a progress line on stderr for long inputs: auto (when stderr is a terminal), "
+          "always, never");
+ABSL_FLAG(bool, json, false, "print the answer as JSON instead of text");
+ABSL_FLAG(std::string, tls_ca, "",
+          "PEM CA certificate(s) the server's certificate must chain to: connect over TLS");
+ABSL_FLAG(std::string, tls_cert, "",
+          "PEM client certificate, for a server with mutual TLS (with --tls_key; implies TLS)");
+ABSL_FLAG(std::string, tls_key, "", "PEM private key of --tls_cert");
+ABSL_FLAG(std::string, tls_server_name, "",
+          "the name to check the server's certificate against, instead of --server's host");
+ABSL_FLAG(std::string, token_file, "",
+          "a file holding the bearer token to send (one line; '#' comments ignored), for a "
+          "server with --auth_token_file");
+ABSL_FLAG(std::string, service, "",
+          "the service to check: empty for the whole server, or orient.v1.OrientService");
+
+namespace orient::cli {
+namespace {
+
+struct Subcommand {
+  absl::string_view name;
+  absl::string_view summary;
+  absl::string_view usage;
+  std::vector<absl::string_view> flags;
+  absl::string_view examples;
+};
+
+// The connection's security flags, which every subcommand takes.
+#define TLS_AND_TOKEN_FLAGS "tls_ca", "tls_cert", "tls_key", "tls_server_name", "token_file"
+
+const std::vector<Subcommand>& Subcommands() {
+  static const auto* const kSubcommands = new std::vector<Subcommand>{
+      {"convert",
+       "convert CSV rows of orientations from one spec to another",
+       "orient convert --from=SPEC --to=SPEC [--input=FILE] [--output=FILE] [flags]\n\n"
+       "Reads one sample per row (the spec's values in order, comma-separated), streams the\n"
+       "rows through the server in batches, and writes the converted rows with 17 significant\n"
+       "digits. A header row is recognised and a matching one written. A bad row is reported\n"
+       "on stderr as FILE:LINE: what was wrong. Exit codes: 0 all rows converted; 1 some rows\n"
+       "were bad; 2 a usage error or a bad spec; 3 the server or the connection failed (also\n"
+       "when a batch sent did not come back).\n\n"
+       "Streams: --continuous removes sign flips and 360-degree wraps; --resample_hz=F writes\n"
+       "one row per grid time instead of one per input row; --max_gap=SECONDS reports gaps.\n"
+       "Times (--time_column) must then increase; a row whose time does not is a bad row. The\n"
+       "stream's summary (samples in/out, errors by kind, gimbal-locked, gaps) ends stderr.",
+       {"server", "lb", "from", "to", "input", "output", "time_column", "time_unit", "continuous",
+        "resample_hz", "max_gap", "header", "on_error", "batch_size", "stream_timeout",
+        "source_id", "progress", TLS_AND_TOKEN_FLAGS},
+       "  # PX4 attitude (NED/FRD, w x y z) to ROS roll/pitch/yaw in degrees:\n"
+       "  orient convert --from=quat@ned --to=rpy:deg@ros --time_column < attitude.csv\n"
+       "  # Unity quaternions (x y z w) to ROS quaternions, skipping bad rows:\n"
+       "  orient convert --from=quat:xyzw@unity --to=quat:xyzw@ros --on_error=skip \\\n"
+       "      --input=unity.csv --output=ros.csv\n"
+       "  # PX4 attitude (microsecond times) at exactly 100 Hz, continuous yaw:\n"
+       "  orient convert --from=quat@ned --to=ypr:deg@ros --time_column --time_unit=us \\\n"
+       "      --resample_hz=100 --continuous --max_gap=0.5 < attitude.csv\n"
+       "  # One sample from the shell:\n"
+       "  echo 90,0,0 | orient convert --from=ypr:deg --to=quat"},
+      {"describe",
+       "list the representations, options, frames and limits the server supports",
+       "orient describe [--json] [--server=ADDR]",
+       {"server", "lb", "timeout", "json", TLS_AND_TOKEN_FLAGS},
+       "  orient describe\n"
+       "  orient describe --json --server=orient.internal:50051"},
+      {"health",
+       "check that the server is serving (exit 0 if SERVING)",
+       "orient health [--service=NAME] [--server=ADDR]",
+       {"server", "lb", "timeout", "service", TLS_AND_TOKEN_FLAGS},
+       "  orient health\n"
+       "  orient health --service=orient.v1.OrientService --timeout=2s"},
+  };
+  return *kSubcommands;
+}
+#undef TLS_AND_TOKEN_FLAGS
+
+const Subcommand* FindSubcommand(absl::string_view name) {
+  for (const Subcommand& s : Subcommands()) {
+    if (s.name == name) return &s;
+  }
+  return nullptr;
+}
+
+std::string MainUsage() {
+  std::string s =
+      "orient: convert 3-D orientations between representations and frames, through orientd.\n\n"
+      "Usage: orient SUBCOMMAND [--flag=value]...\n\nSubcommands:\n";
+  for (const Subcommand& c : Subcommands()) {
+    absl::StrAppend(&s, "  ", c.name, std::string(10 - c.name.size(), ' '), c.summary, "\n");
+  }
+  absl::StrAppend(&s,
+                  "\n`orient SUBCOMMAND --help` shows its flags and examples. Specs are "
+                  "REPR[:OPTION]...[@FRAME];\n`orient describe` lists them all.\n");
+  return s;
+}
+
+std::string SubcommandHelp(const Subcommand& c) {
+  std::string s = absl::StrCat("Usage: ", c.usage, "\n\nFlags:\n");
+  for (absl::string_view name : c.flags) {
+    const absl::CommandLineFlag* flag = absl::FindCommandLineFlag(name);
+    if (flag == nullptr) continue;
+    absl::StrAppend(&s, "  --", name, "=", flag->DefaultValue(), "\n");
+    std::string line;
+    for (absl::string_view word : absl::StrSplit(flag->Help(), ' ', absl::SkipEmpty())) {
+      if (!line.empty() && line.size() + 1 + word.size() > 84) {
+        absl::StrAppend(&s, "      ", line, "\n");
+        line.clear();
+      }
+      absl::StrAppend(&line, line.empty() ? "" : " ", word);
+    }
+    if (!line.empty()) absl::StrAppend(&s, "      ", line, "\n");
+  }
+  absl::StrAppend(&s, "\nExamples:\n", c.examples, "\n");
+  return s;
+}
+
+// The name of the flag in an argument "--name=value", "--name", "--noname", or "".
+std::string FlagName(absl::string_view arg) {
+  if (!absl::StartsWith(arg, "-") || arg == "-" || arg == "--") return "";
+  arg.remove_prefix(absl::StartsWith(arg, "--") ? 2 : 1);
+  const size_t eq = arg.find('=');
+  if (eq != absl::string_view::npos) arg = arg.substr(0, eq);
+  return std::string(arg);
+}
+
+bool IsHelp(absl::string_view arg) {
+  return arg == "--help" || arg == "-help" || arg == "-h" || arg == "--helpshort";
+}
+
+// Checks that every flag given applies to the subcommand. Abseil reports unknown flags.
+bool CheckFlagsApply(const Subcommand& c, int argc, char** argv) {
+  for (int i = 2; i < argc; ++i) {
+    std::string name = FlagName(argv[i]);
+    if (name.empty()) continue;
+    const auto applies = [&](absl::string_view n) {
+      return std::find(c.flags.begin(), c.flags.end(), n) != c.flags.end();
+    };
+    if (applies(name)) continue;
+    if (absl::StartsWith(name, "no") && applies(absl::string_view(name).substr(2))) continue;
+    if (absl::FindCommandLineFlag(name) == nullptr) continue;  // Abseil's own error follows
+    std::cerr << "orient " << c.name << ": flag --" << name << " does not apply here (see `orient "
+              << c.name << " --help`)\n";
+    return false;
+  }
+  return true;
+}
+
+// The whole of the file named by --`flag`; errors name the flag.
+absl::StatusOr<std::string> ReadFlagFile(absl::string_view flag, const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string data;
+  if (in) data.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  if (!in && !in.eof()) {
+    return absl::InvalidArgumentError(absl::StrCat("--", flag, "=", path, ": cannot read"));
+  }
+  if (data.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat("--", flag, "=", path, ": the file is empty"));
+  }
+  return data;
+}
+
+// The one token in --token_file: its only line that is neither blank nor a '#' comment.
+absl::StatusOr<std::string> ReadToken(const std::string& path) {
+  absl::StatusOr<std::string> text = ReadFlagFile("token_file", path);
+  if (!text.ok()) return text.status();
+  std::vector<std::string> tokens;
+  for (absl::string_view line : absl::StrSplit(*text, '\n')) {
+    line = absl::StripAsciiWhitespace(line);
+    if (!line.empty() && line.front() != '#') tokens.emplace_back(line);
+  }
+  if (tokens.size() != 1) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--token_file=", path, ": holds ", tokens.size(),
+        " tokens; the client sends exactly one (one line; blank lines and '#' comments are "
+        "ignored)"));
+  }
+  return tokens[0];
+}
+
+absl::StatusOr<client::OrientClient> MakeClient() {
+  client::ClientOptions options;
+  options.timeout = absl::GetFlag(FLAGS_timeout);
+  options.stream_timeout = absl::GetFlag(FLAGS_stream_timeout);
+  options.lb = absl::GetFlag(FLAGS_lb);
+  absl::StatusOr<std::string> lb = client::LbServiceConfig(options.lb);
+  if (!lb.ok()) return absl::InvalidArgumentError(absl::StrCat("--lb: ", lb.status().message()));
+  const std::string ca = absl::GetFlag(FLAGS_tls_ca);
+  const std::string cert = absl::GetFlag(FLAGS_tls_cert);
+  const std::string key = absl::GetFlag(FLAGS_tls_key);
+  const std::string server_name = absl::GetFlag(FLAGS_tls_server_name);
+  if (cert.empty() != key.empty()) {
+    return absl::InvalidArgumentError(cert.empty() ? "--tls_key needs --tls_cert"
+                                                   : "--tls_cert needs --tls_key");
+  }
+  if (!ca.empty() || !cert.empty()) {
+    client::TlsOptions tls;
+    tls.server_name = server_name;
+    const std::pair<const char*, std::pair<const std::string*, std::string*>> files[] = {
+        {"tls_ca", {&ca, &tls.root_certs_pem}},
+        {"tls_cert", {&cert, &tls.cert_chain_pem}},
+        {"tls_key", {&key, &tls.private_key_pem}}};
+    for (const auto& [flag, paths] : files) {
+      if (paths.first->empty()) continue;
+      absl::StatusOr<std::string> pem = ReadFlagFile(flag, *paths.first);
+      if (!pem.ok()) return pem.status();
+      *paths.second = *std::move(pem);
+    }
+    options.tls = std::move(tls);
+  } else if (!server_name.empty()) {
+    return absl::InvalidArgumentError("--tls_server_name needs TLS (--tls_ca or --tls_cert)");
+  }
+  const std::string token_file = absl::GetFlag(FLAGS_token_file);
+  if (!token_file.empty()) {
+    absl::StatusOr<std::string> token = ReadToken(token_file);
+    if (!token.ok()) return token.status();
+    options.token = *std::move(token);
+  }
+  return client::OrientClient::Create(absl::GetFlag(FLAGS_server), options);
+}
+
+int Convert() {
+  ConvertOptions options;
+  options.from = absl::GetFlag(FLAGS_from);
+  options.to = absl::GetFlag(FLAGS_to);
+  if (options.from.empty() || options.to.empty()) {
+    std::cerr << "orient convert: --from and --to are required, e.g. --from=quat@ned "
+                 "--to=rpy:deg@ros (see `orient convert --help`)\n";
+    return kExitUsage;
+  }
+  options.time_column = absl::GetFlag(FLAGS_time_column);
+  const std::string time_unit = absl::GetFlag(FLAGS_time_unit);
+  if (!time_unit.empty()) {
+    absl::StatusOr<TimeUnit> unit = ParseTimeUnit(time_unit);
+    if (!unit.ok()) {
+      std::cerr << "orient convert: --time_unit='" << time_unit << "' is not one of s, ms, us, ns\n";
+      return kExitUsage;
+    }
+    options.time_unit = *unit;
+  }
+  options.continuous = absl::GetFlag(FLAGS_continuous);
+  options.resample_hz = absl::GetFlag(FLAGS_resample_hz);
+  options.max_gap_s = absl::GetFlag(FLAGS_max_gap);
+  if (!(options.resample_hz >= 0) || options.resample_hz > 1e9) {
+    std::cerr << "orient convert: --resample_hz=" << options.resample_hz
+              << " must be 0 (off) or a rate in (0, 1e9] Hz\n";
+    return kExitUsage;
+  }
+  if (!(options.max_gap_s >= 0) || options.max_gap_s > 9e9) {
+    std::cerr << "orient convert: --max_gap=" << options.max_gap_s
+              << " must be 0 (no limit) or a positive number of seconds\n";
+    return kExitUsage;
+  }
+  if (!options.time_column &&
+      (options.resample_hz > 0 || options.max_gap_s > 0 || options.time_unit.has_value())) {
+    std::cerr << "orient convert: --resample_hz, --max_gap and --time_unit need "
+                 "--time_column (the first field of each row is its time)\n";
+    return kExitUsage;
+  }
+  const std::string header = absl::GetFlag(FLAGS_header);
+  if (header == "auto") {
+    options.header = HeaderMode::kAuto;
+  } else if (header == "yes") {
+    options.header = HeaderMode::kYes;
+  } else if (header == "no") {
+    options.header = HeaderMode::kNo;
+  } else {
+    std::cerr << "orient convert: --header='" << header << "' is not one of auto, yes, no\n";
+    return kExitUsage;
+  }
+  const std::string on_error = absl::GetFlag(FLAGS_on_error);
+  if (on_error == "fail") {
+    options.on_error = OnError::kFail;
+  } else if (on_error == "skip") {
+    options.on_error = OnError::kSkip;
+  } else {
+    std::cerr << "orient convert: --on_error='" << on_error << "' is not one of fail, skip\n";
+    return kExitUsage;
+  }
+  options.batch_size = absl::GetFlag(FLAGS_batch_size);
+  if (options.batch_size < 1) {
+    std::cerr << "orient convert: --batch_size=" << options.batch_size << " must be at least 1\n";
+    return kExitUsage;
+  }
+  const std::string progress = absl::GetFlag(FLAGS_progress);
+  if (progress == "auto") {
+    options.progress = Progress::kAuto;
+  } else if (progress == "always") {
+    options.progress = Progress::kAlways;
+  } else if (progress == "never") {
+    options.progress = Progress::kNever;
+  } else {
+    std::cerr << "orient convert: --progress='" << progress
+              << "' is not one of auto, always, never\n";
+    return kExitUsage;
+  }
+  options.err_is_terminal = isatty(STDERR_FILENO) == 1;
+  options.source_id = absl::GetFlag(FLAGS_source_id);
+
+  std::ifstream in_file;
+  std::istream* in = &std::cin;
+  const std::string input = absl::GetFlag(FLAGS_input);
+  if (input != "-") {
+    in_file.open(input);
+    if (!in_file) {
+      std::cerr << "orient convert: cannot open --input=" << input << "\n";
+      return kExitUsage;
+    }
+    in = &in_file;
+    options.input_name = input;
+  }
+  std::ofstream out_file;
+  std::ostream* out = &std::cout;
+  const std::string output = absl::GetFlag(FLAGS_output);
+  if (output != "-") {
+    out_file.open(output, std::ios::out | std::ios::trunc);
+    if (!out_file) {
+      std::cerr << "orient convert: cannot open --output=" << output << "\n";
+      return kExitUsage;
+    }
+    out = &out_file;
+  }
+  absl::StatusOr<client::OrientClient> client = MakeClient();
+  if (!client.ok()) {
+    std::cerr << "orient convert: " << client::StatusLine(client.status()) << "\n";
+    return kExitUsage;
+  }
+  std::ios::sync_with_stdio(false);
+  return RunConvert(*client, options, *in, *out, std::cerr);
+}
+
+int Main(int argc, char** argv) {
+  absl::SetProgramUsageMessage(MainUsage());
+  if (argc < 2 || IsHelp(argv[1]) || absl::string_view(argv[1]) == "help") {
+    if (argc >= 3 && absl::string_view(argv[1]) == "help") {
+      if (const Subcommand* c = FindSubcommand(argv[2])) {
+        std::cout << SubcommandHelp(*c);
+        return kExitOk;
+      }
+    }
+    (argc < 2 ? std::cerr : std::cout) << MainUsage();
+    return argc < 2 ? kExitUsage : kExitOk;
+  }
+  const Subcommand* command = FindSubcommand(argv[1]);
+  if (command == nullptr) {
+    std::cerr << "orient: unknown subcommand '" << argv[1] << "'\n\n" << MainUsage();
+    return kExitUsage;
+  }
+  for (int i = 2; i < argc; ++i) {
+    if (IsHelp(argv[i])) {
+      std::cout << SubcommandHelp(*command);
+      return kExitOk;
+    }
+  }
+  if (!CheckFlagsApply(*command, argc, argv)) return kExitUsage;
+  std::vector<char*> positional = absl::ParseCommandLine(argc, argv);
+  if (positional.size() > 2) {
+    std::cerr << "orient " << command->name << ": unexpected argument '" << positional[2]
+              << "' (flags are --name=value; see `orient " << command->name << " --help`)\n";
+    return kExitUsage;
+  }
+
+  if (command->name == "convert") return Convert();
+  absl::StatusOr<client::OrientClient> client = MakeClient();
+  if (!client.ok()) {
+    std::cerr << "orient " << command->name << ": " << client::StatusLine(client.status()) << "\n";
+    return kExitUsage;
+  }
+  if (command->name == "describe") {
+    return RunDescribe(*client, absl::GetFlag(FLAGS_json), std::cout, std::cerr);
+  }
+  return RunHealth(*client, absl::GetFlag(FLAGS_service), std::cout, std::cerr);
+}
+
+}  // namespace
+}  // namespace orient::cli
+
+int main(int argc, char** argv) { return orient::cli::Main(argc, argv); }

@@ -1,0 +1,160 @@
+// ConvertStreamReactor: one ConvertStream call, on gRPC's callback API.
+//
+//   // in OrientService::ConvertStream:
+//   return new ConvertStreamReactor(context, options_, &workers_, &registry_, &metrics_);
+//
+// The pipeline of one stream, one stage at a time per request:
+//
+//   read request ──► convert (a WorkQueue thread, or inline if small) ──► queue the response ──► write
+//
+// Ordering: at most one read is outstanding and a read is only started when the previous
+// request's conversion is done, so requests are converted one at a time in arrival order; their
+// responses enter a FIFO in that order and at most one write is outstanding, taken from its
+// front. So responses leave in request order, exactly one per request.
+//
+// Flow: kSlots response buffers are reused for the life of the stream (their repeated fields
+// keep their capacity). A new read starts only while a buffer is free, so a client that reads
+// slowly holds the server to kSlots − 1 batches ahead of it (and gRPC's flow control holds the
+// client), never to unbounded memory.
+//
+// Ownership: gRPC creates the reactor through OrientService::ConvertStream and never deletes
+// it; OnDone, called once after every other reaction, deletes it. The object owns its request
+// buffer, the response slots, the stream's StreamConverter (its continuity, timestamp order,
+// resampling grid and summary — state of this stream alone, never shared) and its counters. It is registered with
+// the StreamRegistry from construction until OnDone, which is what lets shutdown reach it.
+//
+// Threads: reactions (OnReadDone, OnWriteDone, OnCancel) run on gRPC threads, possibly
+// concurrently; Process runs on a WorkQueue thread, or inside OnReadDone for a batch of at
+// most options.inline_samples; Stop runs on the thread shutting down. All
+// state shared between them is under mu_. Stream operations (StartRead, StartWrite) are started
+// under mu_ (gRPC never runs a reaction inline in the caller, so this cannot deadlock); Finish
+// is called after mu_ is released, as the last thing the calling thread does with the object.
+// No callback ever blocks: a conversion in a reaction is a small batch's few µs, larger ones
+// run on the WorkQueue, and mu_ only guards bookkeeping.
+//
+// How the stream ends (the status clients see):
+//  - the client half-closes: every response is written, then OK;
+//  - a request has a bad spec or a malformed batch: the responses before it are written, then
+//    INVALID_ARGUMENT with a message naming the request's sequence and the word or counts;
+//  - Stop (shutdown grace over): no new read; what was read is answered, then `code`;
+//  - more than options.max_streams open: refused at once with RESOURCE_EXHAUSTED;
+//  - no progress for options.stream_idle_timeout (EndIfIdle): as Stop, with DEADLINE_EXCEEDED;
+//    a stream stuck writing to a client that does not read is cancelled instead;
+//  - the client cancels or a write fails: pending responses are dropped, the call is finished.
+#ifndef ORIENT_SERVER_CONVERT_STREAM_REACTOR_H_
+#define ORIENT_SERVER_CONVERT_STREAM_REACTOR_H_
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <grpcpp/grpcpp.h>
+
+#include "absl/base/thread_annotations.h"
+#include "absl/status/status.h"
+#include "absl/strings/string_view.h"
+#include "absl/synchronization/mutex.h"
+#include "absl/time/time.h"
+#include "orient/core/convert.h"
+#include "orient/core/stream.h"
+#include "orient/v1/convert.pb.h"
+#include "orient/server/metrics.h"
+#include "orient/server/proto_convert.h"
+#include "orient/server/service_options.h"
+#include "orient/server/stream_registry.h"
+#include "orient/server/work_queue.h"
+
+namespace orient::server {
+
+class ConvertStreamReactor final
+    : public grpc::ServerBidiReactor<v1::ConvertStreamRequest, v1::ConvertStreamResponse> {
+ public:
+  // Registers with `registry` and starts the first read. `workers`, `registry` and `metrics`
+  // must outlive the call (the service owns them).
+  ConvertStreamReactor(grpc::CallbackServerContext* context, const ServiceOptions& options,
+                       WorkQueue* workers, StreamRegistry* registry, Metrics* metrics);
+
+  // Stops the stream: no further read; the request being converted, if any, and every queued
+  // response are still written; then the call finishes with `code` and `message`. Safe from
+  // any thread, any number of times; a stream already ending keeps its first status.
+  void Stop(absl::StatusCode code, absl::string_view message);
+
+  // Ends the stream, as Stop with DEADLINE_EXCEEDED, if nothing was read or written since
+  // `now - timeout` and no conversion is running; a stream blocked writing to a client that
+  // does not read is cancelled. Returns true if it ended the stream. Safe from any thread.
+  bool EndIfIdle(absl::Time now, absl::Duration timeout);
+
+  void OnReadDone(bool ok) override;
+  void OnWriteDone(bool ok) override;
+  void OnCancel() override;
+  void OnDone() override;
+
+ private:
+  // Response buffers: one being written, up to kSlots − 1 converted ahead of it.
+  static constexpr int kSlots = 3;
+  using Request = v1::ConvertStreamRequest;
+  using Response = v1::ConvertStreamResponse;
+
+  // Runs on a WorkQueue thread: converts request_ into current_, then queues it.
+  void Process();
+  // The conversion itself: options (first request), specs (first or changed), source id,
+  // batch.
+  absl::Status Handle(Response* response);
+  // Starts the next read and write that the state allows, and returns the status to Finish
+  // with (after mu_ is released) when the stream is over.
+  std::optional<grpc::Status> ContinueLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  void EndLocked(grpc::Status status) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+
+  // Fixed at construction.
+  grpc::CallbackServerContext* const context_;  // valid until OnDone
+  WorkQueue* const workers_;
+  StreamRegistry* const registry_;
+  Metrics* const metrics_;
+  const int64_t id_;
+  const std::string peer_;
+  const absl::Time start_;
+  bool admitted_ = false;  // registered (under the --max_streams limit); set in the constructor
+
+  // The read-and-convert path. A read and a conversion never overlap (see the top of the
+  // file), and each hands over to the next through mu_, so these need no lock of their own.
+  Request request_;
+  Response* current_ = nullptr;  // the slot Process fills
+  absl::Time read_at_;           // when request_ was read, for the per-message latency
+  std::optional<StreamConverter> stream_;  // set by the first valid request
+  StreamOptions stream_options_;           // from the first request
+  BatchConverter batches_;
+  const int inline_limit_;  // ServiceOptions::inline_samples
+  std::string source_id_;
+  std::string from_text_;  // canonical specs in force, for the logs
+  std::string to_text_;
+  int64_t spec_changes_ = 0;
+  int64_t requests_ = 0;
+  bool logged_start_ = false;
+  StreamSummary counted_;  // the part of the summary already added to metrics_
+
+  absl::Mutex mu_;
+  std::array<Response, kSlots> slots_;
+  std::vector<Response*> free_ ABSL_GUARDED_BY(mu_);  // slots not in use
+  // Converted responses in request order: a ring of ready_count_ from ready_head_. The front
+  // one is being written when writing_.
+  std::array<Response*, kSlots> ready_ ABSL_GUARDED_BY(mu_) = {};
+  int ready_head_ ABSL_GUARDED_BY(mu_) = 0;
+  int ready_count_ ABSL_GUARDED_BY(mu_) = 0;
+  bool reading_ ABSL_GUARDED_BY(mu_) = false;     // a StartRead is outstanding
+  bool converting_ ABSL_GUARDED_BY(mu_) = false;  // Process is queued or running
+  bool writing_ ABSL_GUARDED_BY(mu_) = false;     // a StartWrite is outstanding
+  bool read_closed_ ABSL_GUARDED_BY(mu_) = false;  // the client half-closed (or the read failed)
+  bool write_failed_ ABSL_GUARDED_BY(mu_) = false;
+  bool cancelled_ ABSL_GUARDED_BY(mu_) = false;
+  bool stopped_ ABSL_GUARDED_BY(mu_) = false;
+  bool finish_called_ ABSL_GUARDED_BY(mu_) = false;
+  std::optional<grpc::Status> end_ ABSL_GUARDED_BY(mu_);  // the status, once decided
+  int64_t responses_ ABSL_GUARDED_BY(mu_) = 0;            // written
+  absl::Time last_progress_ ABSL_GUARDED_BY(mu_);        // last read or write done
+};
+
+}  // namespace orient::server
+
+#endif  // ORIENT_SERVER_CONVERT_STREAM_REACTOR_H_
