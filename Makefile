@@ -26,7 +26,7 @@ run: build
 	@if [ -x $(BUILD_DIR)/bin/orientd ]; then \
 	  exec $(BUILD_DIR)/bin/orientd --listen=$(LISTEN); \
 	else \
-	  echo "orientd is not built yet (the service lands with issue #3)"; exit 1; \
+	  echo "orientd was not built: see the build output above"; exit 1; \
 	fi
 
 # Benchmarks, with results to copy into docs/performance.md. Run on a quiet machine.

@@ -7,7 +7,7 @@
 namespace orient::bench {
 
 // n unit quaternions (w x y z, packed) to intrinsic ZYX (yaw pitch roll, packed), radians,
-// by the seed's formula (CONVENTIONS.md §6) with pitch = atan2(s, √(1 − s²)).
+// by the seed's formula (docs/conventions.md §6) with pitch = atan2(s, √(1 − s²)).
 void PlainQuatToYpr(const double* q, int n, double* ypr);
 // n intrinsic ZYX angle triples to quaternions, by the seed's formula.
 void PlainYprToQuat(const double* ypr, int n, double* q);

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Orient's batch API against scipy's Rotation, in one run, on the same number of samples.
 
-For each conversion of issue #6 it times scipy.spatial.transform.Rotation on N random
+For each conversion of docs/performance.md it times scipy.spatial.transform.Rotation on N random
 rotations (best of --repeats), then runs build/bin/orient_core_bench's BM_Orient_* benchmark
 for the same conversion on a batch of N (ORIENT_BENCH_BATCH), and prints per-sample costs and
 the ratio. Run with Debian's /usr/bin/python3 (python3-scipy, python3-numpy).

@@ -19,7 +19,7 @@
 namespace orient::server {
 namespace {
 
-// One or two sentences per representation, from CONVENTIONS.md §2–§3.
+// One or two sentences per representation, from docs/conventions.md §2–§3.
 const char* RepresentationDescription(Representation r) {
   switch (r) {
     case Representation::kQuaternion:

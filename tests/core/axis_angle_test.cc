@@ -1,5 +1,5 @@
 // Tests for orient/core/axis_angle.h: axis–angle, rotation vector and MRP against Eigen's
-// AngleAxis, their output ranges (CONVENTIONS.md §3) and their invalid inputs (§4).
+// AngleAxis, their output ranges (docs/conventions.md §3) and their invalid inputs (§4).
 #include "orient/core/axis_angle.h"
 
 #include <array>

@@ -20,7 +20,8 @@ namespace {
 using ::orient::testing::IsOk;
 using ::orient::testing::SeededRandom;
 
-// Issue 6: "every result within 1e-15 rad of the scalar reference". Angles in degrees are
+// The batch kernels' contract (docs/performance.md): every result within 1e-15 rad of the
+// scalar reference. Angles in degrees are
 // compared after conversion back to radians.
 constexpr double kScalarReferenceTol = 1e-15;
 constexpr int kSamples = 20000;

@@ -1,7 +1,7 @@
 // Tests for orient/core/convert.h, the batch API through text specs: round trips between every pair
 // of representations and options on seeded random rotations (every Euler sequence with
 // TEST_P), the meaning of each option, gimbal-lock flags, and every invalid input of
-// CONVENTIONS.md §4 with its per-sample error, message and unaffected neighbours.
+// docs/conventions.md §4 with its per-sample error, message and unaffected neighbours.
 #include "orient/core/convert.h"
 
 #include <array>
@@ -131,7 +131,7 @@ Eigen::Quaterniond ExpectedInTo(const TestSpec& from, const TestSpec& to,
 }
 
 // Converts n random rotations from → to in one batch and checks every output against the
-// oracle: same rotation to kRoundTripTol and canonical (CONVENTIONS.md §3).
+// oracle: same rotation to kRoundTripTol and canonical (docs/conventions.md §3).
 void CheckPair(const std::string& from, const std::string& to, int n, SeededRandom& rng) {
   SCOPED_TRACE(from + " -> " + to);
   const TestSpec f = ParseTestSpec(from), t = ParseTestSpec(to);
@@ -444,7 +444,7 @@ TEST(ConvertOptions, YprAndRpyAreAliasesOfZyx) {
   }
 }
 
-// CONVENTIONS.md §6 through the text spec: rpy:deg 10 20 30.
+// docs/conventions.md §6 through the text spec: rpy:deg 10 20 30.
 TEST(ConvertOptions, RpyMatchesTheSeedFormulaVector) {
   const std::array<double, 4> expected = {0.95154852464378847, 0.038134576474850149,
                                           0.18930785741199999, 0.23929833774473031};
@@ -498,7 +498,7 @@ TEST(ConvertCanonical, IdentityAxisAngleIsAxisXAngleZero) {
   }
 }
 
-// --------------------------------- Invalid samples (CONVENTIONS.md §4) --------------------
+// --------------------------------- Invalid samples (docs/conventions.md §4) --------------------
 
 struct BadSample {
   std::string spec;
@@ -516,7 +516,7 @@ std::string ValueOrder(const std::string& spec) {
 
 // Puts a bad sample between two good ones in one batch: the bad one gets its error, NaN
 // outputs and a message naming the spec, the value order and the fault; the good ones come
-// back correct (issue 2, CONVENTIONS.md §4).
+// back correct (docs/conventions.md §4).
 void CheckBadSample(const BadSample& bad, SeededRandom& rng) {
   SCOPED_TRACE(bad.spec + " [" + absl::StrJoin(bad.values, " ") + "]");
   const TestSpec f = ParseTestSpec(bad.spec);

@@ -1,6 +1,6 @@
 // Tests for orient/core/euler.h: the 12 sequences intrinsic and extrinsic against Eigen (AngleAxis
 // products and eulerAngles), canonical ranges at their edges, gimbal lock exactly at, inside
-// the band of, and just off the singularity, and the seed's formula (CONVENTIONS.md §6).
+// the band of, and just off the singularity, and the seed's formula (docs/conventions.md §6).
 #include "orient/core/euler.h"
 
 #include <algorithm>
@@ -138,7 +138,7 @@ TEST(EulerSequenceAll, ListsTheDocumentedOrder) {
   }
 }
 
-// Issue 2: the locked band is "about 1e-10 rad or less"; CONVENTIONS.md asks for it narrow.
+// The locked band is 1e-10 rad (docs/conventions.md §3, "Why the gimbal-lock band is 1e-10 rad").
 TEST(GimbalLockTolerance, IsAtMostTheIssuesBand) {
   EXPECT_GT(kGimbalLockTolerance, 0);
   EXPECT_LE(kGimbalLockTolerance, 1e-10);
@@ -355,7 +355,7 @@ TEST_P(EulerSequenceTest, JustOutsideBandIsNotFlagged) {
   }
 }
 
-// Issue 2: 1e-6 rad off the singularity is not locked and round-trips to 1e-12, and the
+// docs/conventions.md §3: 1e-6 rad off the singularity is not locked and round-trips to 1e-12, and the
 // middle angle itself is accurate (the direct method is well conditioned there).
 TEST_P(EulerSequenceTest, NearGimbalLockRoundTripsToRounding) {
   SeededRandom rng(309);
@@ -455,7 +455,7 @@ TEST(ToEuler, PitchQuarterTurnLocksIntoYaw) {
 }
 
 // ---------------------------------------------------------------------------------------
-// The seed's formula (CONVENTIONS.md §6): rpy, intrinsic ZYX, both directions.
+// The seed's formula (docs/conventions.md §6): rpy, intrinsic ZYX, both directions.
 // ---------------------------------------------------------------------------------------
 
 // w, x, y, z of roll φ, pitch θ, yaw ψ, exactly as §6 writes it.

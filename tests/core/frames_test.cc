@@ -1,4 +1,4 @@
-// Tests for orient/core/frames.h (CONVENTIONS.md §5): triads, presets, the frame change
+// Tests for orient/core/frames.h (docs/conventions.md §5): triads, presets, the frame change
 // R_b = C_w·R_a·C_bᵀ against an oracle computed from the letters, worked cases (ned → ros,
 // Unity, Unreal, a handedness flip) and that every frame change is a proper rotation.
 #include "orient/core/frames.h"
@@ -319,7 +319,7 @@ TEST(FrameChangeApply, AgreesWithOracleForRandomTriads) {
   }
 }
 
-// One change of basis C on both sides: v' = det(C)·C·v, w unchanged (CONVENTIONS.md §5).
+// One change of basis C on both sides: v' = det(C)·C·v, w unchanged (docs/conventions.md §5).
 TEST(FrameChangeApply, SingleChangeOfBasisMapsVectorPartByDetTimesC) {
   SeededRandom rng(503);
   for (const std::string& t : AllBodyTriads()) {
@@ -352,7 +352,7 @@ TEST(FrameChangeApply, RoundTripIsIdentity) {
 
 // ---------------------------------- Worked cases (through the text specs) -----------------
 
-// CONVENTIONS.md §5: a vehicle level and facing north has the identity in ned; in ros it is
+// docs/conventions.md §5: a vehicle level and facing north has the identity in ned; in ros it is
 // yaw +90°, written canonical (MAVROS writes it with w < 0).
 TEST(FrameWorkedCase, NedIdentityIsYaw90InRos) {
   EXPECT_TRUE(

@@ -1,4 +1,4 @@
-// Tests for orient/core/quaternion.h: construction and validation (CONVENTIONS.md §4), the
+// Tests for orient/core/quaternion.h: construction and validation (docs/conventions.md §4), the
 // canonical sign (§3), the Hamilton product and rotation of vectors against Eigen.
 #include "orient/core/quaternion.h"
 
@@ -102,7 +102,7 @@ TEST(QuaternionFromWxyz, RejectsNormBelowMinimumNamingTheNorm) {
 }
 
 TEST(QuaternionFromWxyz, NormalisesSmallNormAboveMinimum) {
-  EXPECT_EQ(kMinQuaternionNorm, 1e-9);  // CONVENTIONS.md §4
+  EXPECT_EQ(kMinQuaternionNorm, 1e-9);  // docs/conventions.md §4
   absl::StatusOr<Quaternion> q = Quaternion::FromWxyz(1e-8, 0, 0, 0);
   ASSERT_THAT(q, IsOk());
   EXPECT_TRUE(QuatComponentsNear(*q, Quaternion(), kElementTol));

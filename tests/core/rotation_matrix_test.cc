@@ -1,5 +1,5 @@
 // Tests for orient/core/rotation_matrix.h: quaternion <-> matrix against Eigen, row- and
-// column-major order, validation (CONVENTIONS.md §4) and the nearest rotation by SVD.
+// column-major order, validation (docs/conventions.md §4) and the nearest rotation by SVD.
 #include "orient/core/rotation_matrix.h"
 
 #include <array>
@@ -178,7 +178,7 @@ TEST(RotationMatrixFromRowMajor, RejectsNaNAndInfinityInEveryPosition) {
 }
 
 TEST(RotationMatrixFromRowMajor, RejectsNotOrthonormalBeyondTolerance) {
-  EXPECT_EQ(kOrthonormalTolerance, 1e-6);  // CONVENTIONS.md §4
+  EXPECT_EQ(kOrthonormalTolerance, 1e-6);  // docs/conventions.md §4
   SeededRandom rng(205);
   for (int i = 0; i < 200; ++i) {
     Eigen::Matrix3d e = ToEigen(rng.Rotation()).toRotationMatrix();

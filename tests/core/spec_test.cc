@@ -1,4 +1,4 @@
-// Tests for orient/core/spec.h: the text spec REPR[:OPTION]...[@FRAME] of CONVENTIONS.md §2 parsed
+// Tests for orient/core/spec.h: the text spec REPR[:OPTION]...[@FRAME] of docs/conventions.md §2 parsed
 // and printed back for every representation, option order and frame form, and every error
 // (unknown, repeated, conflicting and misplaced words) with the offending word quoted.
 #include "orient/core/spec.h"

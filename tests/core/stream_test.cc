@@ -1,4 +1,4 @@
-// Tests of slerp.h, continuity.h and stream.h: the per-stream state of issue 5.
+// Tests of slerp.h, continuity.h and stream.h: the per-stream state of docs/conventions.md §7.
 #include "orient/core/stream.h"
 
 #include <cmath>
@@ -20,7 +20,7 @@ using ::orient::testing::QuatNear;
 using ::orient::testing::SeededRandom;
 using ::orient::testing::StatusIs;
 
-// Resampling a constant-rate rotation must reproduce it to this (issue 5).
+// Resampling a constant-rate rotation must reproduce it to this (docs/conventions.md §7).
 constexpr double kAnalyticTol = 1e-12;
 constexpr int64_t kSecond = 1000000000;
 

@@ -2,7 +2,7 @@
 // FuzzedDataProvider picks the two specs (from a list, or as fuzzed text) and the samples
 // (raw doubles, special values, or small numbers that make plausible rotations). Checked,
 // beyond "no crash": one status per sample; every bad sample has NaN outputs and every good
-// one obeys CONVENTIONS.md §3 — unit canonical quaternions, Euler angles in range (third
+// one obeys docs/conventions.md §3 — unit canonical quaternions, Euler angles in range (third
 // angle 0 under gimbal lock), axis–angle with a unit axis and an angle in [0, π],
 // |rotvec| ≤ π, |mrp| ≤ 1, proper orthonormal matrices — and ConvertOne agrees with the
 // batch on which samples are bad and why.

@@ -1,4 +1,4 @@
-# Security tests (issue 7): TLS, mutual TLS, bearer tokens and the start-up checks, against
+# Security tests (docs/reliability.md, "Security"): TLS, mutual TLS, bearer tokens and the start-up checks, against
 # the real orientd and orient on loopback, with certificates made at test time by
 # make_test_certs.sh (openssl). The Python client's side is tests/python/test_security.py.
 find_package(gRPC CONFIG REQUIRED)

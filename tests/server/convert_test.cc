@@ -38,7 +38,7 @@ class ConvertTest : public ::testing::Test {
 };
 
 TEST_F(ConvertTest, NedLevelNorthIsYawNinetyInRos) {
-  // CONVENTIONS.md §5, worked check: identity in ned is yaw +90° in ros.
+  // docs/conventions.md §5, worked check: identity in ned is yaw +90° in ros.
   v1::ConvertRequest request;
   *request.mutable_from() = TextSpec("quat@ned");
   *request.mutable_to() = TextSpec("ypr:deg@ros");

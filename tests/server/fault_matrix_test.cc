@@ -1,8 +1,8 @@
-// The bad-input and fault matrix (issue #7; docs/reliability.md has the table): each row runs
+// The bad-input and fault matrix (docs/reliability.md has the table): each row runs
 // against a real orientd on a free loopback port and checks three things: the status and
 // message the row must get, that the server still serves a good call afterwards, and that
 // nothing is lost (the good samples around a bad one, the requests answered before a stream
-// ends). The rows of CONVENTIONS.md §4 come first, then the faults.
+// ends). The rows of docs/conventions.md §4 come first, then the faults.
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -167,7 +167,7 @@ class FaultMatrix : public ::testing::Test {
   std::unique_ptr<v1::OrientService::Stub> stub_;
 };
 
-// ---- CONVENTIONS.md §4 ----
+// ---- docs/conventions.md §4 ----
 
 TEST_F(FaultMatrix, NaNValueRejectsThatSampleAlone) {
   ExpectBadSampleRow("quat", {kNaN, 0, 0, 1}, v1::SAMPLE_ERROR_CODE_NON_FINITE, "");

@@ -36,8 +36,8 @@ namespace orient::testing {
 // ---------------------------------------------------------------------------------------
 
 // Rotation-angle error (rad) allowed for a round trip through any pair of representations,
-// and for a sample 1e-6 rad off gimbal lock (issue 2: "1e-6 rad away must still round-trip
-// to 1e-12"). Double rounding alone gives ~1e-15, so this leaves a few hundred ulps.
+// and for a sample 1e-6 rad off gimbal lock (docs/conventions.md §3: it round-trips to better
+// than 1e-12 rad). Double rounding alone gives ~1e-15, so this leaves a few hundred ulps.
 inline constexpr double kRoundTripTol = 1e-12;
 
 // Rotation-angle error (rad) allowed against Eigen, the independent oracle: both sides
@@ -48,7 +48,7 @@ inline constexpr double kOracleTol = 1e-12;
 // both sides compute with a few dozen flops.
 inline constexpr double kElementTol = 1e-14;
 
-// "To rounding" (CONVENTIONS.md §3): |‖q‖ − 1|, every element of MᵀM − I and |det M − 1|
+// "To rounding" (docs/conventions.md §3): |‖q‖ − 1|, every element of MᵀM − I and |det M − 1|
 // of an output. A normalised double vector is unit to ~2 ulps (4e-16).
 inline constexpr double kUnitTol = 1e-14;
 
@@ -58,7 +58,7 @@ inline constexpr double kUnitTol = 1e-14;
 inline constexpr double kAngleTol = 1e-10;
 
 // Accuracy of the middle angle near gimbal lock. The direct method of Bernardes & Viollet
-// computes it by atan2 of two hypotenuses, well conditioned everywhere (issue 2).
+// computes it by atan2 of two hypotenuses, well conditioned everywhere (docs/conventions.md §3).
 inline constexpr double kMiddleAngleTol = 1e-12;
 
 // Rotation error allowed for a gimbal-locked result: euler.h promises that inside the band
@@ -228,7 +228,7 @@ inline ::testing::AssertionResult QuatComponentsNear(const Quaternion& q,
   return ::testing::AssertionSuccess();
 }
 
-// Succeeds when q is unit to kUnitTol and follows the canonical sign of CONVENTIONS.md §3:
+// Succeeds when q is unit to kUnitTol and follows the canonical sign of docs/conventions.md §3:
 // w ≥ 0, and where w = 0 the first non-zero of x, y, z is positive.
 inline ::testing::AssertionResult IsCanonicalUnitQuaternion(const std::array<double, 4>& wxyz) {
   const double n =

@@ -1,10 +1,10 @@
-// The independent oracle: what every spec, Euler sequence and frame of CONVENTIONS.md means,
+// The independent oracle: what every spec, Euler sequence and frame of docs/conventions.md means,
 // computed here with Eigen 3.4 and nothing from core/ beyond the Quaternion value type.
 //
 //   TestSpec spec = ParseTestSpec("euler:zxz:deg:passive");
 //   Eigen::Quaterniond q = Decode(spec, values);          // the rotation the values mean
 //   Encode(spec, q, rng, values);                          // some valid values for q
-//   EXPECT_TRUE(IsCanonicalOutput(spec, values));          // CONVENTIONS.md §3
+//   EXPECT_TRUE(IsCanonicalOutput(spec, values));          // docs/conventions.md §3
 //
 // Eigen's Quaterniond constructor takes (w, x, y, z) but coeffs() stores (x, y, z, w); only
 // w(), x(), y(), z() are used here. Eigen's rotations are active (v' = R·v), Hamilton.
@@ -70,7 +70,7 @@ inline ::testing::AssertionResult QuatNear(const Eigen::Quaterniond& a, const Ei
 }
 
 // The nearest rotation in the Frobenius norm, U·diag(1, 1, det(UVᵀ))·Vᵀ (scipy's from_matrix
-// and orthonormalize, CONVENTIONS.md §4), by Eigen's JacobiSVD.
+// and orthonormalize, docs/conventions.md §4), by Eigen's JacobiSVD.
 inline Eigen::Matrix3d NearestRotation(const Eigen::Matrix3d& m) {
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const Eigen::Matrix3d u = svd.matrixU();
@@ -125,7 +125,7 @@ inline Eigen::Quaterniond ElementaryRotation(int axis, double angle) {
   return Eigen::Quaterniond(Eigen::AngleAxisd(angle, Eigen::Vector3d::Unit(axis)));
 }
 
-// CONVENTIONS.md §2: intrinsic ABC is R = R_A(a1)·R_B(a2)·R_C(a3); extrinsic abc is
+// docs/conventions.md §2: intrinsic ABC is R = R_A(a1)·R_B(a2)·R_C(a3); extrinsic abc is
 // R = R_C(a3)·R_B(a2)·R_A(a1).
 inline Eigen::Quaterniond EulerOracle(const TestSequence& s, double a1, double a2, double a3) {
   const Eigen::Quaterniond r1 = ElementaryRotation(s.axes[0], a1);
@@ -149,7 +149,7 @@ inline std::array<double, 3> EigenEulerAngles(const TestSequence& s, const Eigen
   return {e[2], e[1], e[0]};
 }
 
-// Succeeds when the angles are in the canonical ranges of CONVENTIONS.md §3, `half_turn`
+// Succeeds when the angles are in the canonical ranges of docs/conventions.md §3, `half_turn`
 // being π (radians) or 180 (degrees): a1, a3 ∈ (−½turn, ½turn]; a2 ∈ [−¼turn, ¼turn] for
 // Tait–Bryan, [0, ½turn] for proper.
 inline ::testing::AssertionResult InCanonicalRange(bool proper, const std::array<double, 3>& a,
@@ -170,7 +170,7 @@ inline ::testing::AssertionResult InCanonicalRange(bool proper, const std::array
 }
 
 // ---------------------------------------------------------------------------------------
-// Frames (CONVENTIONS.md §5), computed here from the letters.
+// Frames (docs/conventions.md §5), computed here from the letters.
 // ---------------------------------------------------------------------------------------
 
 // The reference (forward, left, up) coordinates of a direction letter; compass aliases
@@ -217,7 +217,7 @@ struct TestPreset {
   const char* body;
 };
 
-// The preset table of CONVENTIONS.md §5, in its order.
+// The preset table of docs/conventions.md §5, in its order.
 inline const std::vector<TestPreset>& TestPresets() {
   static const std::vector<TestPreset> kPresets = {
       {"ros", "ENU", "FLU"},   {"ned", "NED", "FRD"},    {"ros_optical", "ENU", "RDF"},
@@ -234,7 +234,7 @@ inline TestFrame MakeTestFrame(const std::string& text) {
   return {text, text.substr(0, slash), text.substr(slash + 1)};
 }
 
-// R_b = C_w·R_a·C_bᵀ with C = T_bᵀ·T_a on each side (CONVENTIONS.md §5).
+// R_b = C_w·R_a·C_bᵀ with C = T_bᵀ·T_a on each side (docs/conventions.md §5).
 inline Eigen::Matrix3d FrameChangeOracle(const TestFrame& a, const TestFrame& b,
                                          const Eigen::Matrix3d& r_a) {
   const Eigen::Matrix3d c_w = TriadMatrix(b.world).transpose() * TriadMatrix(a.world);
@@ -286,7 +286,7 @@ inline int Handedness(const std::string& triad) {
 }
 
 // ---------------------------------------------------------------------------------------
-// Specs (CONVENTIONS.md §2), parsed here from valid text.
+// Specs (docs/conventions.md §2), parsed here from valid text.
 // ---------------------------------------------------------------------------------------
 
 enum class TestRep { kQuat, kEuler, kYpr, kRpy, kMatrix, kAxisAngle, kRotvec, kMrp };
@@ -532,7 +532,7 @@ inline std::vector<double> Encode(const TestSpec& s, const Eigen::Quaterniond& q
   return v;
 }
 
-// Succeeds when the output values follow CONVENTIONS.md §3 for their spec.
+// Succeeds when the output values follow docs/conventions.md §3 for their spec.
 inline ::testing::AssertionResult IsCanonicalOutput(const TestSpec& s, const double* v) {
   const double half_turn = s.deg ? 180.0 : M_PI;
   switch (s.rep) {

@@ -21,7 +21,7 @@
 
 namespace orient::testing {
 
-// Samples per randomised check ("thousands of random rotations", issue 2).
+// Samples per randomised check (thousands of random rotations, as docs/conventions.md §3 promises).
 inline constexpr int kRandomSamples = 2000;
 
 class SeededRandom {

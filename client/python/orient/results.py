@@ -12,7 +12,7 @@ __all__ = ["SampleError", "ConversionInfo", "Batch", "Gap", "StreamSummary", "St
 
 @dataclass(frozen=True)
 class SampleError:
-    """One sample the server rejected (CONVENTIONS.md §4).
+    """One sample the server rejected (docs/conventions.md §4).
 
     ``index`` is the sample's row in its batch (for :meth:`orient.Client.convert`, in the whole
     input); ``code`` the wire name, e.g. ``"SAMPLE_ERROR_CODE_QUATERNION_NORM_TOO_SMALL"``;

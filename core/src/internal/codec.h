@@ -1,7 +1,7 @@
 // Reading and writing one sample of a spec: values ⇄ a unit quaternion.
 //
 // A Layout is a Spec flattened once for the hot loop (ypr and rpy become their Euler
-// sequence, units become a scale). Decode validates (CONVENTIONS.md §4) and applies
+// sequence, units become a scale). Decode validates (docs/conventions.md §4) and applies
 // `passive`; Encode applies `passive` and the output rules of §3. Neither allocates.
 #ifndef ORIENT_CORE_INTERNAL_CODEC_H_
 #define ORIENT_CORE_INTERNAL_CODEC_H_

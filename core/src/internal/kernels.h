@@ -27,7 +27,7 @@ inline Quat Mul(const Quat& a, const Quat& b) {
           a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
 }
 
-// The canonical sign (CONVENTIONS.md §3): w ≥ 0; where w = 0, the first non-zero of x, y, z
+// The canonical sign (docs/conventions.md §3): w ≥ 0; where w = 0, the first non-zero of x, y, z
 // is positive. −0 counts as 0, so (−0, 0, 1, 0) stays as it is.
 inline Quat Canonical(const Quat& q) {
   bool flip;

@@ -1,4 +1,4 @@
-// Whether nine finite-or-not values form a rotation matrix (CONVENTIONS.md §4).
+// Whether nine finite-or-not values form a rotation matrix (docs/conventions.md §4).
 #ifndef ORIENT_CORE_INTERNAL_MATRIX_CHECK_H_
 #define ORIENT_CORE_INTERNAL_MATRIX_CHECK_H_
 

@@ -3,7 +3,7 @@
 //   ORIENT_ASSIGN_OR_RETURN(Quaternion q, AxisAngle{{0, 0, 2}, M_PI / 2}.ToQuaternion());
 //   RotationVector v = RotationVector::FromQuaternion(q);  // {0, 0, π/2}
 //
-// Conventions (CONVENTIONS.md §2–§3): angles in radians; a positive angle turns
+// Conventions (docs/conventions.md §2–§3): angles in radians; a positive angle turns
 // counter-clockwise about the axis (right-hand rule), active, body-to-world.
 //  - AxisAngle: on input the axis need not be unit (it is normalised); on output the axis is
 //    unit, the angle in [0, π], and the identity gives axis (1, 0, 0), angle 0.

@@ -4,7 +4,7 @@
 //   Continuity c(to_spec);
 //   c.Apply(values_of_one_sample, gimbal_locked);  // in place, sample after sample
 //
-// What it changes (CONVENTIONS.md §3, "continuous"):
+// What it changes (docs/conventions.md §3, "continuous"):
 //  - quat: each output takes the sign that makes its dot product with the previous output
 //    non-negative (no sign flips), instead of the canonical w ≥ 0.
 //  - euler, ypr, rpy: each angle is unwrapped against the previous sample (no 2π jumps at

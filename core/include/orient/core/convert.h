@@ -7,7 +7,7 @@
 //   ORIENT_RETURN_IF_ERROR(c.ConvertBatch(in, absl::MakeSpan(out), absl::MakeSpan(status)));
 //
 // Each sample goes: values in `from` → validated, unit rotation (quaternion) in from's frame
-// → the frame change (frames.h) → values in `to`. Outputs follow CONVENTIONS.md §3
+// → the frame change (frames.h) → values in `to`. Outputs follow docs/conventions.md §3
 // (canonical quaternion sign, angle ranges, gimbal-lock flag). A bad sample (§4) gets its
 // SampleStatus and NaN outputs; the samples around it are unaffected.
 #ifndef ORIENT_CORE_CONVERT_H_
@@ -26,7 +26,7 @@
 
 namespace orient {
 
-// Why one sample was rejected (CONVENTIONS.md §4).
+// Why one sample was rejected (docs/conventions.md §4).
 enum class SampleError : uint8_t {
   kNone = 0,
   kNonFinite,               // a value is NaN or infinite

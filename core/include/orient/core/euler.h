@@ -3,7 +3,7 @@
 //   ORIENT_ASSIGN_OR_RETURN(EulerSequence zyx, EulerSequence::Parse("ZYX"));
 //   EulerResult e = ToEuler(q, zyx);   // e.angles = {yaw, pitch, roll}, radians
 //
-// Conventions (CONVENTIONS.md §2–§3, as scipy's Rotation):
+// Conventions (docs/conventions.md §2–§3, as scipy's Rotation):
 //  - A sequence is three letters of x, y, z with neighbours distinct. UPPERCASE is intrinsic
 //    (about the moving body axes), lowercase extrinsic (about the fixed world axes).
 //  - Angles are listed in the order the sequence names them. Intrinsic "ZYX" means

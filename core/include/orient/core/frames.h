@@ -5,7 +5,7 @@
 //   ORIENT_ASSIGN_OR_RETURN(FrameChange c, FrameChange::Create(ned, ros));
 //   Quaternion q_ros = c.Apply(q_ned);   // identity in ned -> yaw +90° in ros
 //
-// Conventions (CONVENTIONS.md §5):
+// Conventions (docs/conventions.md §5):
 //  - A triad is three letters saying what +x, +y, +z point at, from F B L R U D (forward,
 //    back, left, right, up, down); the world triad may use the compass aliases N S E W for
 //    F B R L. Each triad takes one letter from each pair F/B, L/R, U/D and may be left-handed.
@@ -89,7 +89,7 @@ struct PresetInfo {
   const char* used_by;  // "ROS REP 103"
 };
 
-// Every preset of CONVENTIONS.md §5, in the order of its table.
+// Every preset of docs/conventions.md §5, in the order of its table.
 absl::Span<const PresetInfo> Presets();
 
 // The change of an orientation from one frame to another.

@@ -1,4 +1,4 @@
-// Orient's core library: every representation, sequence and frame of CONVENTIONS.md.
+// Orient's core library: every representation, sequence and frame of docs/conventions.md.
 //
 //   #include "orient/core/orient.h"
 //   ORIENT_ASSIGN_OR_RETURN(orient::Converter c,

@@ -3,7 +3,7 @@
 //   ORIENT_ASSIGN_OR_RETURN(Quaternion q_world_body, Quaternion::FromWxyz(w, x, y, z));
 //   std::array<double, 3> v_world = q_world_body.Rotate(v_body);
 //
-// Conventions (CONVENTIONS.md §1–§3):
+// Conventions (docs/conventions.md §1–§3):
 //  - Hamilton product (i·j = k), scalar w = cos(α/2), vector (x, y, z) = sin(α/2)·axis.
 //  - Active, body-to-world: v_world = q ⊗ v_body ⊗ q*. A name q_a_b takes b coordinates
 //    to a coordinates, so q_world_imu * q_imu_body reads right (inner names cancel).
@@ -22,7 +22,7 @@
 
 namespace orient {
 
-// Quaternions with a norm below this are rejected rather than normalised (CONVENTIONS.md §4).
+// Quaternions with a norm below this are rejected rather than normalised (docs/conventions.md §4).
 inline constexpr double kMinQuaternionNorm = 1e-9;
 
 class Quaternion {

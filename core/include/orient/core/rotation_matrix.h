@@ -3,7 +3,7 @@
 //   ORIENT_ASSIGN_OR_RETURN(RotationMatrix m, RotationMatrix::FromRowMajor(values));
 //   Quaternion q = m.ToQuaternion();
 //
-// Conventions: active, body-to-world, v_world = M·v_body (CONVENTIONS.md §1). Element (r, c)
+// Conventions: active, body-to-world, v_world = M·v_body (docs/conventions.md §1). Element (r, c)
 // is row r, column c, 0-based. The text spec lists r11 r12 r13 r21 … r33 (row-major) unless
 // it says `colmajor`.
 #ifndef ORIENT_CORE_ROTATION_MATRIX_H_

@@ -1,5 +1,5 @@
 // Spec: what a list of numbers means, parsed from and printed to the text form
-// REPR[:OPTION]...[@FRAME] of CONVENTIONS.md §2.
+// REPR[:OPTION]...[@FRAME] of docs/conventions.md §2.
 //
 //   ORIENT_ASSIGN_OR_RETURN(Spec s, ParseSpec("euler:ZYX:deg@ned"));
 //   FormatSpec(s) == "euler:ZYX:deg@ned"; ValueCount(s) == 3

@@ -1,5 +1,5 @@
 // ServerLimits: the transport limits orientd sets on gRPC, where gRPC's own default is
-// unlimited or too loose for a service on a shared network (issue #7, docs/reliability.md).
+// unlimited or too loose for a service on a shared network (docs/reliability.md).
 //
 //   ServerLimits limits;                       // the defaults below; flags in limits_flags.cc
 //   ORIENT_RETURN_IF_ERROR(ValidateLimits(limits));
