@@ -12,6 +12,7 @@ add_library(orient_core
   src/rotation_matrix.cc
   src/slerp.cc
   src/spec.cc
+  src/spec_catalog.cc
   src/stream.cc
   src/internal/batch.cc
   src/internal/codec.cc

@@ -6,6 +6,9 @@ find_package(gRPC CONFIG REQUIRED)
 find_package(prometheus-cpp CONFIG REQUIRED)
 
 add_library(orient_server_lib
+  src/batch_policy.cc
+  src/convert_call.cc
+  src/converter_cache.cc
   src/convert_stream_reactor.cc
   src/describe.cc
   src/limits.cc
@@ -17,6 +20,7 @@ add_library(orient_server_lib
   src/security.cc
   src/status_mapping.cc
   src/stream_registry.cc
+  src/stream_session.cc
   src/token_auth.cc
   src/work_queue.cc
 )
@@ -26,7 +30,7 @@ target_compile_definitions(orient_server_lib PRIVATE ORIENT_VERSION="${PROJECT_V
 target_link_libraries(orient_server_lib
   PUBLIC Orient::core Orient::proto Orient::base gRPC::grpc++
          absl::status absl::statusor absl::strings absl::str_format absl::span
-         absl::synchronization absl::time absl::flat_hash_set
+         absl::synchronization absl::time absl::flat_hash_set absl::flat_hash_map
   PRIVATE prometheus-cpp::core prometheus-cpp::pull orient_warnings)
 
 add_executable(orientd src/main.cc src/limits_flags.cc)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <optional>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -11,15 +12,38 @@
 #include "orient/base/status_macros.h"
 
 namespace orient {
-namespace {
 
-// "spec 'quat', values w x y z": every sample message names the order of the values.
-std::string Context(const Spec& spec) {
-  return absl::StrCat("spec '", FormatSpec(spec), "', values ",
-                      absl::StrJoin(ValueNames(spec), " "));
-}
+struct Converter::Impl {
+  Impl(Spec from_spec, Spec to_spec, std::optional<FrameChange> frame_change)
+      : from(std::move(from_spec)),
+        to(std::move(to_spec)),
+        change(std::move(frame_change)),
+        from_text(FormatSpec(from)),
+        to_text(FormatSpec(to)),
+        input_names(ValueNames(from)),
+        output_names(ValueNames(to)),
+        from_layout(internal::MakeLayout(from)),
+        to_layout(internal::MakeLayout(to)),
+        in_width(ValueCount(from)),
+        out_width(ValueCount(to)),
+        gimbal_flags(HasGimbalFlags(to.representation)),
+        // "spec 'quat', values w x y z": every sample message names the order of the values.
+        context(absl::StrCat("spec '", from_text, "', values ", absl::StrJoin(input_names, " "))) {}
 
-}  // namespace
+  Spec from;
+  Spec to;
+  std::optional<FrameChange> change;  // absent: the identity
+  std::string from_text;
+  std::string to_text;
+  std::vector<std::string> input_names;
+  std::vector<std::string> output_names;
+  internal::Layout from_layout;
+  internal::Layout to_layout;
+  int in_width;
+  int out_width;
+  bool gimbal_flags;
+  std::string context;
+};
 
 absl::string_view SampleErrorName(SampleError e) {
   switch (e) {
@@ -35,12 +59,21 @@ absl::string_view SampleErrorName(SampleError e) {
   return "unknown";
 }
 
-Converter::Converter(Spec from, Spec to, std::optional<FrameChange> change)
-    : from_(std::move(from)),
-      to_(std::move(to)),
-      change_(std::move(change)),
-      in_width_(ValueCount(from_)),
-      out_width_(ValueCount(to_)) {}
+int64_t ConversionSummary::errors() const {
+  int64_t n = 0;
+  for (int64_t e : errors_by_kind) n += e;
+  return n;
+}
+
+ConversionSummary& ConversionSummary::operator+=(const ConversionSummary& o) {
+  samples_in += o.samples_in;
+  samples_out += o.samples_out;
+  for (int k = 0; k < kSampleErrorKinds; ++k) errors_by_kind[k] += o.errors_by_kind[k];
+  gimbal_locked += o.gimbal_locked;
+  gaps += o.gaps;
+  skipped_grid_points += o.skipped_grid_points;
+  return *this;
+}
 
 absl::StatusOr<Converter> Converter::Create(const Spec& from, const Spec& to) {
   absl::Status s = ValidateSpec(from);
@@ -59,7 +92,7 @@ absl::StatusOr<Converter> Converter::Create(const Spec& from, const Spec& to) {
     ORIENT_ASSIGN_OR_RETURN(FrameChange c, FrameChange::Create(*from.frame, *to.frame));
     if (!c.is_identity()) change = c;
   }
-  return Converter(from, to, std::move(change));
+  return Converter(std::make_shared<const Impl>(from, to, std::move(change)));
 }
 
 absl::StatusOr<Converter> Converter::Create(absl::string_view from, absl::string_view to) {
@@ -68,20 +101,32 @@ absl::StatusOr<Converter> Converter::Create(absl::string_view from, absl::string
   return Create(f, t);
 }
 
-// The checks every batch entry point shares: a whole number of input samples, and outputs of
-// `out_per_sample` values and one status per sample. Returns the sample count.
-absl::StatusOr<size_t> Converter::CheckSizes(absl::Span<const double> in, size_t out_size,
-                                             size_t out_per_sample, size_t status_size) const {
-  if (in.size() % in_width_ != 0) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "expected a multiple of %d values (%s), got %d", in_width_, Context(from_),
-        in.size()));
+const Spec& Converter::from() const { return impl_->from; }
+const Spec& Converter::to() const { return impl_->to; }
+const std::string& Converter::from_text() const { return impl_->from_text; }
+const std::string& Converter::to_text() const { return impl_->to_text; }
+int Converter::input_width() const { return impl_->in_width; }
+int Converter::output_width() const { return impl_->out_width; }
+const std::vector<std::string>& Converter::input_value_names() const {
+  return impl_->input_names;
+}
+const std::vector<std::string>& Converter::output_value_names() const {
+  return impl_->output_names;
+}
+bool Converter::has_gimbal_flags() const { return impl_->gimbal_flags; }
+
+absl::StatusOr<size_t> Converter::CheckBatch(size_t value_count, size_t timestamp_count) const {
+  const size_t k = static_cast<size_t>(impl_->in_width);
+  if (value_count % k != 0) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("values: %d values are not a whole number of samples of %d (%s)",
+                        value_count, k, impl_->context));
   }
-  const size_t n = in.size() / in_width_;
-  if (out_size != n * out_per_sample || status_size != n) {
+  const size_t n = value_count / k;
+  if (timestamp_count != 0 && timestamp_count != n) {
     return absl::InvalidArgumentError(absl::StrFormat(
-        "output buffers for %d samples need %d values and %d statuses, got %d and %d", n,
-        n * out_per_sample, n, out_size, status_size));
+        "timestamps_ns: %d timestamps for %d samples; give none or one per sample",
+        timestamp_count, n));
   }
   return n;
 }
@@ -90,37 +135,34 @@ absl::StatusOr<size_t> Converter::CheckSizes(absl::Span<const double> in, size_t
 // with its first sample's index and its size. unit = false lets quaternion inputs keep their
 // scale, for a scale-free encoder (codec.h EncodeIsScaleFree).
 template <typename Sink>
-void Converter::DecodeTiles(absl::Span<const double> in, size_t n,
-                            absl::Span<SampleStatus> status, bool unit, Sink sink) const {
-  const internal::Layout from = internal::MakeLayout(from_);
+void Converter::DecodeTiles(const double* in, size_t n, SampleStatus* status, bool unit,
+                            Sink sink) const {
+  const Impl& c = *impl_;
   internal::QuatTile tile;
   for (size_t start = 0; start < n; start += internal::kTile) {
     const int m = static_cast<int>(std::min<size_t>(internal::kTile, n - start));
-    internal::DecodeTile(from, in.data() + start * in_width_, m, unit, &tile, &status[start]);
-    if (change_) internal::ChangeFrameTile(change_->exact(), m, &tile);
+    internal::DecodeTile(c.from_layout, in + start * c.in_width, m, unit, &tile,
+                         &status[start]);
+    if (c.change) internal::ChangeFrameTile(c.change->exact(), m, &tile);
     sink(tile, start, m);
   }
 }
 
-absl::Status Converter::ConvertBatch(absl::Span<const double> in, absl::Span<double> out,
-                                     absl::Span<SampleStatus> status) const {
-  ORIENT_ASSIGN_OR_RETURN(const size_t n,
-                          CheckSizes(in, out.size(), out_width_, status.size()));
-  const internal::Layout to = internal::MakeLayout(to_);
-  DecodeTiles(in, n, status, !internal::EncodeIsScaleFree(to),
+void Converter::ConvertChecked(const double* in, size_t n, double* out,
+                               SampleStatus* status) const {
+  const Impl& c = *impl_;
+  DecodeTiles(in, n, status, !internal::EncodeIsScaleFree(c.to_layout),
               [&](const internal::QuatTile& tile, size_t start, int m) {
-    internal::EncodeTile(to, tile, m, out.data() + start * out_width_, &status[start]);
+    internal::EncodeTile(c.to_layout, tile, m, out + start * c.out_width, &status[start]);
   });
-  return absl::OkStatus();
 }
 
-absl::Status Converter::ToQuaternions(absl::Span<const double> in, absl::Span<double> q,
-                                      absl::Span<SampleStatus> status) const {
-  ORIENT_ASSIGN_OR_RETURN(const size_t n, CheckSizes(in, q.size(), 4, status.size()));
+void Converter::ToQuaternionsChecked(const double* in, size_t n, double* q,
+                                     SampleStatus* status) const {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   DecodeTiles(in, n, status, /*unit=*/true,
               [&](const internal::QuatTile& tile, size_t start, int m) {
-    double* o = q.data() + 4 * start;
+    double* o = q + 4 * start;
     for (int l = 0; l < m; ++l) {
       const bool ok = status[start + l].ok();
       o[4 * l] = ok ? tile.w[l] : nan;
@@ -129,42 +171,94 @@ absl::Status Converter::ToQuaternions(absl::Span<const double> in, absl::Span<do
       o[4 * l + 3] = ok ? tile.z[l] : nan;
     }
   });
+}
+
+void Converter::FromQuaternionsChecked(const double* q, size_t n, double* out,
+                                       SampleStatus* status) const {
+  const Impl& c = *impl_;
+  internal::QuatTile tile;
+  for (size_t start = 0; start < n; start += internal::kTile) {
+    const int m = static_cast<int>(std::min<size_t>(internal::kTile, n - start));
+    const double* r = q + 4 * start;
+    for (int l = 0; l < m; ++l) {
+      tile.w[l] = r[4 * l], tile.x[l] = r[4 * l + 1], tile.y[l] = r[4 * l + 2];
+      tile.z[l] = r[4 * l + 3];
+    }
+    internal::EncodeTile(c.to_layout, tile, m, out + start * c.out_width, &status[start]);
+  }
+}
+
+absl::Status Converter::Convert(absl::Span<const double> values,
+                                absl::Span<const int64_t> timestamps_ns, OutputSink* sink,
+                                BatchReport* report) const {
+  ORIENT_ASSIGN_OR_RETURN(const size_t n, CheckBatch(values.size(), timestamps_ns.size()));
+  const bool flags = impl_->gimbal_flags;
+  const OutputSink::Buffers out =
+      sink->Reserve(n, impl_->out_width, flags, !timestamps_ns.empty());
+  report->input_status.resize(n);
+  report->gaps.clear();
+  SampleStatus* status = report->input_status.data();
+  ConvertChecked(values.data(), n, out.values.data(), status);
+  ConversionSummary& counts = report->counts;
+  counts = ConversionSummary();
+  counts.samples_in = counts.samples_out = static_cast<int64_t>(n);
+  for (size_t i = 0; i < n; ++i) {
+    const SampleStatus& st = status[i];
+    ++counts.errors_by_kind[static_cast<int>(st.error)];  // [kNone] is zeroed below
+    counts.gimbal_locked += st.ok() && st.gimbal_lock;
+    if (flags) out.gimbal_lock[i] = st.ok() && st.gimbal_lock;
+  }
+  counts.errors_by_kind[0] = 0;
+  std::copy(timestamps_ns.begin(), timestamps_ns.end(), out.timestamps_ns.begin());
+  return absl::OkStatus();
+}
+
+absl::Status Converter::ConvertBatch(absl::Span<const double> in, absl::Span<double> out,
+                                     absl::Span<SampleStatus> status) const {
+  ORIENT_ASSIGN_OR_RETURN(const size_t n, CheckBatch(in.size(), 0));
+  if (out.size() != n * impl_->out_width || status.size() != n) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "output buffers for %d samples need %d values and %d statuses, got %d and %d", n,
+        n * impl_->out_width, n, out.size(), status.size()));
+  }
+  ConvertChecked(in.data(), n, out.data(), status.data());
+  return absl::OkStatus();
+}
+
+absl::Status Converter::ToQuaternions(absl::Span<const double> in, absl::Span<double> q,
+                                      absl::Span<SampleStatus> status) const {
+  ORIENT_ASSIGN_OR_RETURN(const size_t n, CheckBatch(in.size(), 0));
+  if (q.size() != 4 * n || status.size() != n) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "ToQuaternions: %d samples need %d quaternion values and %d statuses, got %d and %d",
+        n, 4 * n, n, q.size(), status.size()));
+  }
+  ToQuaternionsChecked(in.data(), n, q.data(), status.data());
   return absl::OkStatus();
 }
 
 absl::Status Converter::FromQuaternions(absl::Span<const double> q, absl::Span<double> out,
                                         absl::Span<SampleStatus> status) const {
   const size_t n = q.size() / 4;
-  if (q.size() % 4 != 0 || out.size() != n * out_width_ || status.size() != n) {
+  if (q.size() % 4 != 0 || out.size() != n * impl_->out_width || status.size() != n) {
     return absl::InvalidArgumentError(absl::StrFormat(
         "FromQuaternions: %d quaternion values need %d outputs and %d statuses, got %d "
         "and %d",
-        q.size(), n * out_width_, n, out.size(), status.size()));
+        q.size(), n * impl_->out_width, n, out.size(), status.size()));
   }
-  const internal::Layout to = internal::MakeLayout(to_);
-  internal::QuatTile tile;
-  for (size_t start = 0; start < n; start += internal::kTile) {
-    const int m = static_cast<int>(std::min<size_t>(internal::kTile, n - start));
-    const double* r = q.data() + 4 * start;
-    for (int l = 0; l < m; ++l) {
-      tile.w[l] = r[4 * l], tile.x[l] = r[4 * l + 1], tile.y[l] = r[4 * l + 2];
-      tile.z[l] = r[4 * l + 3];
-    }
-    internal::EncodeTile(to, tile, m, out.data() + start * out_width_, &status[start]);
-  }
+  FromQuaternionsChecked(q.data(), n, out.data(), status.data());
   return absl::OkStatus();
 }
 
 absl::StatusOr<Converter::Sample> Converter::ConvertOne(absl::Span<const double> in) const {
-  if (in.size() != static_cast<size_t>(in_width_)) {
+  if (in.size() != static_cast<size_t>(impl_->in_width)) {
     return absl::InvalidArgumentError(absl::StrFormat(
-        "expected %d values (%s), got %d", in_width_, Context(from_), in.size()));
+        "expected %d values (%s), got %d", impl_->in_width, impl_->context, in.size()));
   }
   Sample sample;
-  sample.values.resize(out_width_);
+  sample.values.resize(impl_->out_width);
   SampleStatus st;
-  ORIENT_RETURN_IF_ERROR(
-      ConvertBatch(in, absl::MakeSpan(sample.values), absl::MakeSpan(&st, 1)));
+  ConvertChecked(in.data(), 1, sample.values.data(), &st);
   if (!st.ok()) return SampleToStatus(st);
   sample.gimbal_lock = st.gimbal_lock;
   return sample;
@@ -172,8 +266,8 @@ absl::StatusOr<Converter::Sample> Converter::ConvertOne(absl::Span<const double>
 
 absl::Status Converter::SampleToStatus(const SampleStatus& s) const {
   if (s.ok()) return absl::OkStatus();
-  return absl::InvalidArgumentError(
-      absl::StrCat(internal::SampleErrorText(s, from_), " (", Context(from_), ")"));
+  return absl::InvalidArgumentError(absl::StrCat(internal::SampleErrorText(s, impl_->from),
+                                                 " (", impl_->context, ")"));
 }
 
 }  // namespace orient

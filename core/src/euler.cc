@@ -68,6 +68,18 @@ std::string EulerSequence::ToString() const {
   return s;
 }
 
+std::string EulerSequence::Formula() const {
+  std::string out = "R = ";
+  for (int k = 0; k < 3; ++k) {
+    // Intrinsic: the factors in sequence order; extrinsic: in reverse.
+    const int i = intrinsic_ ? k : 2 - k;
+    if (k > 0) out += "*";
+    absl::StrAppend(&out, "R", std::string(1, static_cast<char>('x' + static_cast<int>(axes_[i]))),
+                    "(a", i + 1, ")");
+  }
+  return out;
+}
+
 EulerResult ToEuler(const Quaternion& q, const EulerSequence& sequence) {
   EulerResult r;
   r.gimbal_lock = internal::QuatToEuler(

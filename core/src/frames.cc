@@ -32,6 +32,36 @@ const char* PairName(int pair) {
   return kNames[pair];
 }
 
+constexpr FrameLetterInfo kLetters[] = {
+    {'F', Direction::kForward, "forward", false},
+    {'B', Direction::kBack, "back", false},
+    {'L', Direction::kLeft, "left", false},
+    {'R', Direction::kRight, "right", false},
+    {'U', Direction::kUp, "up", false},
+    {'D', Direction::kDown, "down", false},
+    {'N', Direction::kForward, "north (= forward)", true},
+    {'S', Direction::kBack, "south (= back)", true},
+    {'E', Direction::kRight, "east (= right)", true},
+    {'W', Direction::kLeft, "west (= left)", true},
+};
+
+const FrameLetterInfo* FindLetter(char c) {
+  for (const FrameLetterInfo& l : kLetters) {
+    if (l.letter == c) return &l;
+  }
+  return nullptr;
+}
+
+// "F B L R U D" for a body, "F B L R U D or N S E W" for a world.
+std::string AllowedLetters(bool world) {
+  std::string common, compass;
+  for (const FrameLetterInfo& l : kLetters) {
+    std::string& to = l.world_only ? compass : common;
+    absl::StrAppend(&to, to.empty() ? "" : " ", std::string(1, l.letter));
+  }
+  return world ? absl::StrCat(common, " or ", compass) : common;
+}
+
 constexpr PresetInfo kPresets[] = {
     {"ros", "ENU", "FLU", "ROS REP 103"},
     {"ned", "NED", "FRD", "PX4, aerospace"},
@@ -71,7 +101,7 @@ int Det(const SignedPermutation& m) {
 
 absl::StatusOr<Triad> Triad::Parse(absl::string_view letters, bool world) {
   const char* side = world ? "world" : "body";
-  const char* allowed = world ? "F B L R U D or N S E W" : "F B L R U D";
+  const std::string allowed = AllowedLetters(world);
   if (letters.size() != 3) {
     return absl::InvalidArgumentError(absl::StrCat(
         side, " triad '", letters, "': expected 3 letters from ", allowed,
@@ -81,30 +111,18 @@ absl::StatusOr<Triad> Triad::Parse(absl::string_view letters, bool world) {
   int seen[3] = {-1, -1, -1};
   for (int i = 0; i < 3; ++i) {
     const char c = letters[i];
-    Direction d;
-    switch (c) {
-      case 'F': d = Direction::kForward; break;
-      case 'B': d = Direction::kBack; break;
-      case 'L': d = Direction::kLeft; break;
-      case 'R': d = Direction::kRight; break;
-      case 'U': d = Direction::kUp; break;
-      case 'D': d = Direction::kDown; break;
-      case 'N': case 'S': case 'E': case 'W':
-        if (!world) {
-          return absl::InvalidArgumentError(absl::StrCat(
-              "body triad '", letters, "': compass letter '", std::string(1, c),
-              "' is for the world triad only; the body uses F B L R U D"));
-        }
-        d = c == 'N' ? Direction::kForward
-            : c == 'S' ? Direction::kBack
-            : c == 'E' ? Direction::kRight
-                       : Direction::kLeft;
-        break;
-      default:
-        return absl::InvalidArgumentError(absl::StrCat(
-            side, " triad '", letters, "': letter '", std::string(1, c), "' is not one of ",
-            allowed, " (uppercase)"));
+    const FrameLetterInfo* letter = FindLetter(c);
+    if (letter == nullptr) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          side, " triad '", letters, "': letter '", std::string(1, c), "' is not one of ",
+          allowed, " (uppercase)"));
     }
+    if (letter->world_only && !world) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "body triad '", letters, "': compass letter '", std::string(1, c),
+          "' is for the world triad only; the body uses ", AllowedLetters(false)));
+    }
+    const Direction d = letter->direction;
     const int pair = Pair(d);
     if (seen[pair] >= 0) {
       return absl::InvalidArgumentError(absl::StrCat(
@@ -148,8 +166,12 @@ absl::StatusOr<Frame> Frame::Parse(absl::string_view text) {
     ORIENT_ASSIGN_OR_RETURN(Triad body, Triad::Parse(text.substr(slash + 1), false));
     return FromTriads(world, body);
   }
+  return FromPreset(text);
+}
+
+absl::StatusOr<Frame> Frame::FromPreset(absl::string_view name) {
   for (const PresetInfo& p : kPresets) {
-    if (text == p.name) {
+    if (name == p.name) {
       ORIENT_ASSIGN_OR_RETURN(Triad world, Triad::Parse(p.world, true));
       ORIENT_ASSIGN_OR_RETURN(Triad body, Triad::Parse(p.body, false));
       ORIENT_ASSIGN_OR_RETURN(Frame f, FromTriads(world, body));
@@ -159,8 +181,13 @@ absl::StatusOr<Frame> Frame::Parse(absl::string_view text) {
   }
   std::vector<std::string> names;
   for (const PresetInfo& p : kPresets) names.push_back(p.name);
+  if (name.find('/') != absl::string_view::npos) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "'", name, "' is not a preset name but triads; give them as world and body triads (",
+        absl::StrJoin(names, ", "), " are the presets)"));
+  }
   return absl::InvalidArgumentError(absl::StrCat(
-      "unknown frame '", text, "': expected a preset (", absl::StrJoin(names, ", "),
+      "unknown frame '", name, "': expected a preset (", absl::StrJoin(names, ", "),
       ") or WORLD/BODY triads such as ENU/FLU"));
 }
 
@@ -170,6 +197,8 @@ std::string Frame::ToString() const {
 }
 
 absl::Span<const PresetInfo> Presets() { return kPresets; }
+
+absl::Span<const FrameLetterInfo> FrameLetters() { return kLetters; }
 
 absl::StatusOr<FrameChange> FrameChange::Create(const Frame& from, const Frame& to) {
   FrameChange fc;

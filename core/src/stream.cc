@@ -1,29 +1,54 @@
 #include "orient/core/stream.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "absl/strings/str_format.h"
+#include "orient/base/status_macros.h"
 #include "orient/core/slerp.h"
 
 namespace orient {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// StreamOutput as an OutputSink: its own vectors, sized for each batch.
+class VectorSink final : public OutputSink {
+ public:
+  explicit VectorSink(StreamOutput* out) : out_(out) {}
+  Buffers Reserve(size_t outputs, int width, bool gimbal_flags, bool timestamps) override {
+    out_->values.resize(outputs * width);
+    out_->gimbal_lock.assign(outputs, 0);
+    out_->timestamps_ns.resize(timestamps ? outputs : 0);
+    out_->output_count = static_cast<int>(outputs);
+    flag_count_ = gimbal_flags ? outputs : 0;
+    flags_ = std::make_unique<bool[]>(flag_count_);
+    return {absl::MakeSpan(out_->values), absl::MakeSpan(flags_.get(), flag_count_),
+            absl::MakeSpan(out_->timestamps_ns)};
+  }
+  // The flags as StreamOutput keeps them: a byte each, 0 for an output without flags.
+  void Finish() { std::copy(flags_.get(), flags_.get() + flag_count_, out_->gimbal_lock.begin()); }
+
+ private:
+  StreamOutput* out_;
+  std::unique_ptr<bool[]> flags_;
+  size_t flag_count_ = 0;
+};
+
+}  // namespace
 
 absl::Status ValidateStreamOptions(const StreamOptions& o) {
   if (!(o.resample_hz >= 0) || o.resample_hz > 1e9) {
     return absl::InvalidArgumentError(absl::StrFormat(
-        "resample_hz %g: expected 0 (off) or a rate in (0, 1e9] Hz", o.resample_hz));
+        "resample_hz: %g is not 0 (off) or a rate in (0, 1e9] Hz", o.resample_hz));
   }
   if (o.max_gap_ns < 0) {
     return absl::InvalidArgumentError(
-        absl::StrFormat("max_gap_ns %d: expected 0 (no limit) or more", o.max_gap_ns));
+        absl::StrFormat("max_gap_ns: %d is not 0 (no limit) or more", o.max_gap_ns));
   }
   return absl::OkStatus();
-}
-
-int64_t StreamSummary::errors() const {
-  int64_t n = 0;
-  for (int64_t e : errors_by_kind) n += e;
-  return n;
 }
 
 void StreamOutput::Clear() {
@@ -42,8 +67,7 @@ StreamConverter::StreamConverter(Converter converter, StreamOptions options)
 
 absl::StatusOr<StreamConverter> StreamConverter::Create(Converter converter,
                                                         StreamOptions options) {
-  absl::Status s = ValidateStreamOptions(options);
-  if (!s.ok()) return s;
+  ORIENT_RETURN_IF_ERROR(ValidateStreamOptions(options));
   return StreamConverter(std::move(converter), options);
 }
 
@@ -67,115 +91,119 @@ int64_t StreamConverter::FirstGridIndexAtOrAfter(int64_t t) const {
   return k;
 }
 
-absl::StatusOr<size_t> StreamConverter::CheckBatch(
-    absl::Span<const double> in, absl::Span<const int64_t> timestamps_ns) const {
-  const int width = converter_.input_width();
-  if (in.size() % width != 0) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "expected a multiple of %d values (spec '%s'), got %d", width,
-        FormatSpec(converter_.from()), in.size()));
-  }
-  const size_t n = in.size() / width;
-  if (!timestamps_ns.empty() && timestamps_ns.size() != n) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "expected %d timestamps (one per sample) or none, got %d", n, timestamps_ns.size()));
-  }
-  if (options_.resample_hz > 0 && n > 0 && timestamps_ns.empty()) {
-    return absl::InvalidArgumentError("resampling needs a timestamp on every sample");
-  }
-  return n;
-}
-
-void StreamConverter::FinishOutput(absl::Span<double> value, const SampleStatus& status) {
-  ++summary_.samples_out;
+void StreamConverter::FinishOutput(double* value, const SampleStatus& status,
+                                   ConversionSummary* counts) {
+  ++counts->samples_out;
   if (!status.ok()) return;
-  summary_.gimbal_locked += status.gimbal_lock;
-  if (options_.continuous) continuity_.Apply(value, status.gimbal_lock);
+  counts->gimbal_locked += status.gimbal_lock;
+  if (options_.continuous) {
+    continuity_.Apply(absl::MakeSpan(value, converter_.output_width()), status.gimbal_lock);
+  }
 }
 
-absl::Status StreamConverter::ProcessInPlace(absl::Span<const double> in,
-                                             absl::Span<const int64_t> timestamps_ns,
-                                             absl::Span<double> out,
-                                             absl::Span<SampleStatus> status,
-                                             std::vector<Gap>* gaps) {
-  if (options_.resample_hz > 0) {
-    return absl::FailedPreconditionError("ProcessInPlace: the stream resamples; use Process");
+absl::Status StreamConverter::Process(absl::Span<const double> values,
+                                      absl::Span<const int64_t> timestamps_ns,
+                                      OutputSink* sink, BatchReport* report) {
+  ORIENT_ASSIGN_OR_RETURN(const size_t n,
+                          converter_.CheckBatch(values.size(), timestamps_ns.size()));
+  const bool resampling = options_.resample_hz > 0;
+  if (resampling && n > 0 && timestamps_ns.empty()) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "timestamps_ns: none for %d samples, but the stream resamples (resample_hz %g) and "
+        "needs one timestamp per sample",
+        n, options_.resample_hz));
   }
-  absl::StatusOr<size_t> count = CheckBatch(in, timestamps_ns);
-  if (!count.ok()) return count.status();
-  const size_t n = *count;
-  absl::Status s = converter_.ConvertBatch(in, out, status);
-  if (!s.ok()) return s;
+  report->input_status.resize(n);
+  report->gaps.clear();
+  report->counts = ConversionSummary();
+  if (resampling) {
+    Resample(values, timestamps_ns, n, sink, report);
+  } else {
+    ConvertInPlace(values, timestamps_ns, n, sink, report);
+  }
+  summary_ += report->counts;
+  return absl::OkStatus();
+}
+
+absl::Status StreamConverter::Process(absl::Span<const double> values,
+                                      absl::Span<const int64_t> timestamps_ns,
+                                      StreamOutput* out) {
+  VectorSink sink(out);
+  BatchReport report;
+  report.input_status = std::move(out->input_status);
+  report.gaps = std::move(out->gaps);
+  absl::Status s = Process(values, timestamps_ns, &sink, &report);
+  out->input_status = std::move(report.input_status);
+  out->gaps = std::move(report.gaps);
+  if (!s.ok()) {
+    out->Clear();
+    return s;
+  }
+  sink.Finish();
+  return s;
+}
+
+// One output per input, converted straight into the sink in one pass; then the timestamp
+// order, gaps and continuity on those outputs.
+void StreamConverter::ConvertInPlace(absl::Span<const double> values,
+                                     absl::Span<const int64_t> timestamps_ns, size_t n,
+                                     OutputSink* sink, BatchReport* report) {
   const int width = converter_.output_width();
+  const bool flags = converter_.has_gimbal_flags();
   const bool has_time = !timestamps_ns.empty();
+  const OutputSink::Buffers out = sink->Reserve(n, width, flags, has_time);
+  SampleStatus* status = report->input_status.data();
+  converter_.ConvertChecked(values.data(), n, out.values.data(), status);
+  ConversionSummary& counts = report->counts;
   for (size_t i = 0; i < n; ++i) {
     SampleStatus& st = status[i];
+    double* value = out.values.data() + i * width;
     if (has_time && st.ok()) {
       const int64_t t = timestamps_ns[i];
       if (has_last_time_ && t <= last_time_ns_) {
         st.error = SampleError::kTimestampOutOfOrder;
         st.detail = static_cast<double>(last_time_ns_ - t);
         st.gimbal_lock = false;
-        for (int k = 0; k < width; ++k) {
-          out[i * width + k] = std::numeric_limits<double>::quiet_NaN();
-        }
+        std::fill(value, value + width, kNaN);
       } else {
         if (has_last_time_ && options_.max_gap_ns > 0 && t - last_time_ns_ > options_.max_gap_ns) {
-          gaps->push_back({last_time_ns_, t, 0});
-          ++summary_.gaps;
+          report->gaps.push_back({last_time_ns_, t, 0});
+          ++counts.gaps;
         }
         last_time_ns_ = t;
         has_last_time_ = true;
       }
     }
-    if (!st.ok()) ++summary_.errors_by_kind[static_cast<int>(st.error)];
-    FinishOutput(out.subspan(i * width, width), st);
+    if (!st.ok()) ++counts.errors_by_kind[static_cast<int>(st.error)];
+    if (flags) out.gimbal_lock[i] = st.ok() && st.gimbal_lock;
+    FinishOutput(value, st, &counts);
   }
-  summary_.samples_in += static_cast<int64_t>(n);
-  return absl::OkStatus();
+  std::copy(timestamps_ns.begin(), timestamps_ns.end(), out.timestamps_ns.begin());
+  counts.samples_in = static_cast<int64_t>(n);
 }
 
-absl::Status StreamConverter::Process(absl::Span<const double> in,
-                                      absl::Span<const int64_t> timestamps_ns,
-                                      StreamOutput* out) {
-  absl::StatusOr<size_t> count = CheckBatch(in, timestamps_ns);
-  if (!count.ok()) return count.status();
-  const size_t n = *count;
-  out->Clear();
-  if (options_.resample_hz == 0) {
-    // One output per input: one pass, straight into the output.
-    out->values.resize(n * converter_.output_width());
-    out->input_status.resize(n);
-    absl::Status s = ProcessInPlace(in, timestamps_ns, absl::MakeSpan(out->values),
-                                    absl::MakeSpan(out->input_status), &out->gaps);
-    if (!s.ok()) return s;
-    out->timestamps_ns.assign(timestamps_ns.begin(), timestamps_ns.end());
-    out->gimbal_lock.resize(n);
-    for (size_t i = 0; i < n; ++i) {
-      out->gimbal_lock[i] = out->input_status[i].ok() && out->input_status[i].gimbal_lock;
-    }
-    out->output_count = static_cast<int>(n);
-    return absl::OkStatus();
-  }
-
-  // Resampling: through quaternions, interpolated onto the grid between the two halves.
+// Through quaternions: each good input sample completes the grid points before it, by slerp
+// from the previous good sample (the anchor); the grid points are then encoded into the sink.
+void StreamConverter::Resample(absl::Span<const double> values,
+                               absl::Span<const int64_t> timestamps_ns, size_t n,
+                               OutputSink* sink, BatchReport* report) {
+  SampleStatus* status = report->input_status.data();
+  ConversionSummary& counts = report->counts;
   quats_.resize(4 * n);
-  status_.resize(n);
-  absl::Status s = converter_.ToQuaternions(in, absl::MakeSpan(quats_), absl::MakeSpan(status_));
-  if (!s.ok()) return s;
+  converter_.ToQuaternionsChecked(values.data(), n, quats_.data(), status);
   grid_q_.clear();
-  grid_status_.clear();
+  grid_times_.clear();
   for (size_t i = 0; i < n; ++i) {
-    SampleStatus& st = status_[i];
+    SampleStatus& st = status[i];
     const int64_t t = timestamps_ns[i];
     if (st.ok() && has_last_time_ && t <= last_time_ns_) {
       st.error = SampleError::kTimestampOutOfOrder;
       st.detail = static_cast<double>(last_time_ns_ - t);
-      for (int k = 0; k < 4; ++k) quats_[4 * i + k] = std::numeric_limits<double>::quiet_NaN();
+      std::fill(&quats_[4 * i], &quats_[4 * i] + 4, kNaN);
     }
-    ++summary_.samples_in;
+    ++counts.samples_in;
     if (!st.ok()) {
-      ++summary_.errors_by_kind[static_cast<int>(st.error)];
+      ++counts.errors_by_kind[static_cast<int>(st.error)];
       continue;
     }
     const double* q = &quats_[4 * i];
@@ -196,47 +224,44 @@ absl::Status StreamConverter::Process(absl::Span<const double> in,
         const int64_t tk = GridTime(next_k_);
         const Quaternion r = Slerp(a, b, static_cast<double>(tk - anchor_ns_) / span);
         grid_q_.insert(grid_q_.end(), {r.w(), r.x(), r.y(), r.z()});
-        out->timestamps_ns.push_back(tk);
+        grid_times_.push_back(tk);
       }
     } else if (inside > 0) {
       // A gap, an interval too long to fill, or no anchor since a spec change.
       if (has_anchor_) {
-        out->gaps.push_back({anchor_ns_, t, inside});
-        ++summary_.gaps;
+        report->gaps.push_back({anchor_ns_, t, inside});
+        ++counts.gaps;
       }
-      summary_.skipped_grid_points += inside;
+      counts.skipped_grid_points += inside;
       next_k_ = first_at_t;
     } else if (gap) {
-      out->gaps.push_back({anchor_ns_, t, 0});
-      ++summary_.gaps;
+      report->gaps.push_back({anchor_ns_, t, 0});
+      ++counts.gaps;
     }
     if (GridTime(next_k_) == t) {
       grid_q_.insert(grid_q_.end(), {q[0], q[1], q[2], q[3]});
-      out->timestamps_ns.push_back(t);
+      grid_times_.push_back(t);
       ++next_k_;
     }
     anchor_ns_ = t;
-    for (int k = 0; k < 4; ++k) anchor_q_[k] = q[k];
+    std::copy(q, q + 4, anchor_q_);
     has_anchor_ = true;
     last_time_ns_ = t;
     has_last_time_ = true;
   }
-  grid_status_.assign(grid_q_.size() / 4, SampleStatus());
 
-  const size_t outputs = grid_status_.size();
+  const size_t outputs = grid_times_.size();
   const int width = converter_.output_width();
-  out->values.resize(outputs * width);
-  s = converter_.FromQuaternions(grid_q_, absl::MakeSpan(out->values),
-                                 absl::MakeSpan(grid_status_));
-  if (!s.ok()) return s;
-  out->gimbal_lock.resize(outputs);
+  const bool flags = converter_.has_gimbal_flags();
+  const OutputSink::Buffers out = sink->Reserve(outputs, width, flags, /*timestamps=*/true);
+  grid_status_.assign(outputs, SampleStatus());
+  converter_.FromQuaternionsChecked(grid_q_.data(), outputs, out.values.data(),
+                                    grid_status_.data());
   for (size_t i = 0; i < outputs; ++i) {
-    out->gimbal_lock[i] = grid_status_[i].gimbal_lock;
-    FinishOutput(absl::MakeSpan(out->values).subspan(i * width, width), grid_status_[i]);
+    if (flags) out.gimbal_lock[i] = grid_status_[i].gimbal_lock;
+    FinishOutput(out.values.data() + i * width, grid_status_[i], &counts);
   }
-  out->output_count = static_cast<int>(outputs);
-  out->input_status.assign(status_.begin(), status_.end());
-  return absl::OkStatus();
+  std::copy(grid_times_.begin(), grid_times_.end(), out.timestamps_ns.begin());
 }
 
 }  // namespace orient

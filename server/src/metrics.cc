@@ -109,16 +109,14 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
 
 Metrics::~Metrics() = default;
 
-void Metrics::RecordBatch(Rpc rpc, int64_t samples, absl::Span<const int64_t> errors_by_kind) {
+void Metrics::RecordBatch(Rpc rpc, const ConversionSummary& batch) {
   const int i = static_cast<int>(rpc);
   if (samples_[i] == nullptr) return;
-  samples_[i]->Increment(static_cast<double>(samples));
-  batch_samples_[i]->Observe(static_cast<double>(samples));
-  const size_t kinds = std::min<size_t>(errors_by_kind.size(), kSampleErrorKinds);
-  for (size_t kind = 1; kind < kinds; ++kind) {
-    if (errors_by_kind[kind] > 0) {
-      sample_errors_[kind]->Increment(static_cast<double>(errors_by_kind[kind]));
-    }
+  samples_[i]->Increment(static_cast<double>(batch.samples_in));
+  batch_samples_[i]->Observe(static_cast<double>(batch.samples_in));
+  for (SampleError kind : kSampleErrors) {
+    const int64_t n = batch.errors_by_kind[static_cast<int>(kind)];
+    if (n > 0) sample_errors_[static_cast<int>(kind)]->Increment(static_cast<double>(n));
   }
 }
 

@@ -8,31 +8,15 @@
 #include "absl/strings/str_cat.h"
 #include "absl/synchronization/mutex.h"
 #include "absl/time/clock.h"
-
-#include "orient/core/convert.h"
-#include "orient/server/log.h"
+#include "orient/server/batch_policy.h"
+#include "orient/server/convert_call.h"
 #include "orient/server/convert_stream_reactor.h"
 #include "orient/server/describe.h"
 #include "orient/server/log.h"
-#include "orient/server/proto_convert.h"
 #include "orient/server/status_mapping.h"
 
 namespace orient::server {
 namespace {
-
-// The whole of a unary Convert, on a worker thread; an accepted batch is added to `metrics`.
-absl::Status ConvertOnce(const v1::ConvertRequest& request, const ServiceOptions& options,
-                         v1::ConvertResponse* response, Metrics* metrics) {
-  absl::StatusOr<Converter> converter = ConverterFromProto(request.from(), request.to());
-  if (!converter.ok()) return converter.status();
-  FillConversionInfo(*converter, response->mutable_conversion());
-  BatchConverter batches(options);
-  absl::Status status = batches.Convert(*converter, request.batch(), response->mutable_result());
-  if (!status.ok()) return status;
-  response->set_source_id(request.source_id());
-  metrics->RecordBatch(Rpc::kConvert, batches.samples(), batches.errors_by_kind());
-  return absl::OkStatus();
-}
 
 // Logs a call refused for its token: at most one line per 10 s, with the count of the others,
 // so that a client retrying a bad token cannot flood the log.
@@ -69,6 +53,7 @@ class RejectedStream final
 OrientService::OrientService(const ServiceOptions& options, int worker_threads)
     : options_(options),
       describe_(BuildDescribeResponse(options)),
+      cache_(static_cast<size_t>(std::max(1, options.converter_cache_entries))),
       workers_(worker_threads) {
   const absl::Duration timeout = options_.stream_idle_timeout;
   if (timeout <= absl::ZeroDuration()) return;
@@ -95,24 +80,34 @@ absl::Status OrientService::Authenticate(grpc::CallbackServerContext* context) c
   return status;
 }
 
+grpc::ServerUnaryReactor* OrientService::RefusedUnary(grpc::CallbackServerContext* context,
+                                                      Rpc rpc, absl::Time start) {
+  absl::Status auth = Authenticate(context);
+  if (auth.ok()) return nullptr;
+  metrics_.RecordRpcEnd(rpc, auth.code(), absl::Now() - start);
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  reactor->Finish(ToGrpcStatus(auth));
+  return reactor;
+}
+
 grpc::ServerUnaryReactor* OrientService::Convert(grpc::CallbackServerContext* context,
                                                  const v1::ConvertRequest* request,
                                                  v1::ConvertResponse* response) {
   const absl::Time start = absl::Now();
-  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
-  if (absl::Status auth = Authenticate(context); !auth.ok()) {
-    metrics_.RecordRpcEnd(Rpc::kConvert, auth.code(), absl::Now() - start);
-    reactor->Finish(ToGrpcStatus(auth));
-    return reactor;
+  if (grpc::ServerUnaryReactor* refused = RefusedUnary(context, Rpc::kConvert, start)) {
+    return refused;
   }
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   // request, response and reactor live until Finish. A small batch is converted here, a large
   // one off gRPC's threads (ServiceOptions::inline_samples).
   auto convert = [this, request, response, reactor, start] {
-    const absl::Status status = ConvertOnce(*request, options_, response, &metrics_);
+    ConversionSummary counts;
+    const absl::Status status = ConvertCall(*request, options_, &cache_, response, &counts);
+    if (status.ok()) metrics_.RecordBatch(Rpc::kConvert, counts);
     metrics_.RecordRpcEnd(Rpc::kConvert, status.code(), absl::Now() - start);
     reactor->Finish(ToGrpcStatus(status));
   };
-  if (IsSmall(request->batch(), options_.inline_samples)) {
+  if (ConvertsInline(request->batch(), options_)) {
     convert();
   } else {
     workers_.Post(convert);
@@ -126,21 +121,20 @@ OrientService::ConvertStream(grpc::CallbackServerContext* context) {
     return new RejectedStream(ToGrpcStatus(auth));  // deletes itself in OnDone
   }
   // Deletes itself in OnDone.
-  return new ConvertStreamReactor(context, options_, &workers_, &streams_, &metrics_);
+  return new ConvertStreamReactor(context, options_,
+                                  {&workers_, &streams_, &metrics_, &cache_});
 }
 
 grpc::ServerUnaryReactor* OrientService::Describe(grpc::CallbackServerContext* context,
                                                   const v1::DescribeRequest* /*request*/,
                                                   v1::DescribeResponse* response) {
   const absl::Time start = absl::Now();
-  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
-  if (absl::Status auth = Authenticate(context); !auth.ok()) {
-    metrics_.RecordRpcEnd(Rpc::kDescribe, auth.code(), absl::Now() - start);
-    reactor->Finish(ToGrpcStatus(auth));
-    return reactor;
+  if (grpc::ServerUnaryReactor* refused = RefusedUnary(context, Rpc::kDescribe, start)) {
+    return refused;
   }
   *response = describe_;
   metrics_.RecordRpcEnd(Rpc::kDescribe, absl::StatusCode::kOk, absl::Now() - start);
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   reactor->Finish(grpc::Status::OK);
   return reactor;
 }

@@ -2,6 +2,7 @@
 #include "orient/core/stream.h"
 
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include "orient/core/continuity.h"
@@ -233,9 +234,30 @@ TEST(StreamTimestamps, GapsAreReported) {
   EXPECT_EQ(out.output_count, 4);
 }
 
-TEST(StreamInPlace, MatchesConvertBatchAndKeepsTheStreamRules) {
+// An OutputSink over buffers of the test's own, as a server's response would be: records
+// what Process asked for.
+class SpanSink final : public OutputSink {
+ public:
+  Buffers Reserve(size_t outputs, int width, bool gimbal_flags, bool timestamps) override {
+    ++reserves;
+    values.assign(outputs * width, -7);  // every element must be overwritten
+    flags.reset(new bool[outputs]);
+    times.assign(timestamps ? outputs : 0, -7);
+    flag_count = gimbal_flags ? outputs : 0;
+    return {absl::MakeSpan(values), absl::MakeSpan(flags.get(), flag_count),
+            absl::MakeSpan(times)};
+  }
+  int reserves = 0;
+  std::vector<double> values;
+  std::unique_ptr<bool[]> flags;
+  size_t flag_count = 0;
+  std::vector<int64_t> times;
+};
+
+TEST(StreamSink, MatchesConvertBatchAndKeepsTheStreamRules) {
   // Random Euler angles to matrices, with a NaN sample, one timestamp out of order and a gap:
-  // the in-place pass gives ConvertBatch's values for the good samples and Process's rules.
+  // the outputs written into the caller's buffers are ConvertBatch's values for the good
+  // samples, with the stream's rules applied.
   SeededRandom rng(7);
   constexpr int kN = 300;  // several tiles and a partial one
   std::vector<double> in(3 * kN);
@@ -255,11 +277,15 @@ TEST(StreamInPlace, MatchesConvertBatchAndKeepsTheStreamRules) {
               IsOk());
 
   StreamConverter s = MakeStream("euler:ZYX", "matrix", MaxGap(10000));
-  std::vector<double> out(9 * kN);
-  std::vector<SampleStatus> status(kN);
-  std::vector<Gap> gaps;
-  ASSERT_THAT(s.ProcessInPlace(in, t, absl::MakeSpan(out), absl::MakeSpan(status), &gaps),
-              IsOk());
+  SpanSink sink;
+  BatchReport report;
+  ASSERT_THAT(s.Process(in, t, &sink, &report), IsOk());
+  EXPECT_EQ(sink.reserves, 1);
+  EXPECT_EQ(sink.flag_count, 0u);  // a matrix carries no gimbal flag
+  EXPECT_EQ(sink.times, t);
+  const std::vector<double>& out = sink.values;
+  const std::vector<SampleStatus>& status = report.input_status;
+  ASSERT_EQ(status.size(), static_cast<size_t>(kN));
   for (int i = 0; i < kN; ++i) {
     if (i == 5 || i == 40) continue;
     ASSERT_TRUE(status[i].ok()) << i;
@@ -268,13 +294,17 @@ TEST(StreamInPlace, MatchesConvertBatchAndKeepsTheStreamRules) {
   EXPECT_EQ(status[5].error, SampleError::kNonFinite);
   EXPECT_EQ(status[40].error, SampleError::kTimestampOutOfOrder);
   for (int k = 0; k < 9; ++k) EXPECT_TRUE(std::isnan(out[9 * 40 + k]));
-  ASSERT_EQ(gaps.size(), 1u);
-  EXPECT_EQ(gaps[0].from_ns, t[199]);
-  EXPECT_EQ(gaps[0].to_ns, t[200]);
+  ASSERT_EQ(report.gaps.size(), 1u);
+  EXPECT_EQ(report.gaps[0].from_ns, t[199]);
+  EXPECT_EQ(report.gaps[0].to_ns, t[200]);
+  EXPECT_EQ(report.counts.samples_in, kN);
+  EXPECT_EQ(report.counts.errors(), 2);
+  EXPECT_EQ(report.counts.errors_by_kind[static_cast<int>(SampleError::kNonFinite)], 1);
+  EXPECT_EQ(report.counts.gaps, 1);
   EXPECT_EQ(s.summary().samples_in, kN);
   EXPECT_EQ(s.summary().errors(), 2);
 
-  // Process, on a fresh stream, says the same.
+  // Process into a StreamOutput, on a fresh stream, says the same.
   StreamConverter p = MakeStream("euler:ZYX", "matrix", MaxGap(10000));
   StreamOutput po;
   ASSERT_THAT(p.Process(in, t, &po), IsOk());
@@ -288,25 +318,36 @@ TEST(StreamInPlace, MatchesConvertBatchAndKeepsTheStreamRules) {
   }
   EXPECT_EQ(po.timestamps_ns, t);
   ASSERT_EQ(po.gaps.size(), 1u);
+}
 
-  // A resampling stream has no in-place pass.
-  StreamConverter r = MakeStream("quat", "quat", Resampled(10));
-  std::vector<double> q = {1, 0, 0, 0};
-  std::vector<SampleStatus> one(1);
-  EXPECT_THAT(r.ProcessInPlace(q, std::vector<int64_t>{1}, absl::MakeSpan(q),
-                               absl::MakeSpan(one), &gaps),
-              StatusIs(absl::StatusCode::kFailedPrecondition, "resamples"));
+TEST(StreamSink, ResamplingWritesTheGridPointsWithTheirTimesAndFlags) {
+  // 10 Hz from samples at 0 and 250 ms: grid points 0, 100, 200 ms (the last at 250 waits for
+  // the next sample), each with its time; ypr outputs carry a gimbal flag each.
+  StreamConverter s = MakeStream("quat", "ypr", Resampled(10));
+  SpanSink sink;
+  BatchReport report;
+  const std::vector<double> q = {1, 0, 0, 0, 1, 0, 0, 0};
+  ASSERT_THAT(s.Process(q, std::vector<int64_t>{0, 250000000}, &sink, &report), IsOk());
+  EXPECT_EQ(sink.reserves, 1);
+  EXPECT_EQ(sink.times, (std::vector<int64_t>{0, 100000000, 200000000}));
+  EXPECT_EQ(sink.values.size(), 9u);
+  EXPECT_EQ(sink.flag_count, 3u);
+  for (size_t i = 0; i < sink.flag_count; ++i) EXPECT_FALSE(sink.flags[i]);
+  EXPECT_EQ(report.input_status.size(), 2u);
+  EXPECT_EQ(report.counts.samples_in, 2);
+  EXPECT_EQ(report.counts.samples_out, 3);
+  EXPECT_EQ(s.summary().samples_out, 3);
 }
 
 TEST(StreamBatch, BadSizesAreRejectedBeforeAnyStateChanges) {
   StreamConverter s = MakeStream("quat", "quat", Resampled(10));
   StreamOutput out;
   EXPECT_THAT(s.Process({1, 0, 0}, {}, &out),
-              StatusIs(absl::StatusCode::kInvalidArgument, "multiple of 4"));
+              StatusIs(absl::StatusCode::kInvalidArgument, "whole number of samples of 4"));
   EXPECT_THAT(s.Process({1, 0, 0, 0}, std::vector<int64_t>{1, 2}, &out),
               StatusIs(absl::StatusCode::kInvalidArgument, "timestamps"));
   EXPECT_THAT(s.Process({1, 0, 0, 0}, {}, &out),
-              StatusIs(absl::StatusCode::kInvalidArgument, "resampling"));
+              StatusIs(absl::StatusCode::kInvalidArgument, "the stream resamples"));
   EXPECT_EQ(s.summary().samples_in, 0);
   EXPECT_THAT(ValidateStreamOptions(NegativeRate()),
               StatusIs(absl::StatusCode::kInvalidArgument, "resample_hz"));

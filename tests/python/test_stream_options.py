@@ -187,6 +187,6 @@ def test_bad_options_raise(client: orient.Client) -> None:
         list(client.stream([[[1, 0, 0, 0]]], "quat", "quat", max_gap_s=1, max_gap_ns=5))
     with pytest.raises(orient.InvalidArgumentError, match="batch.timestamps_ns"):
         list(client.stream([[[1, 0, 0, 0]]], "quat", "quat", resample_hz=10))
-    with pytest.raises(orient.InvalidArgumentError, match="resample_hz -3"):
+    with pytest.raises(orient.InvalidArgumentError, match="options.resample_hz: -3 is not"):
         list(client.stream([orient.Batch([[1, 0, 0, 0]], timestamps_ns=[1])], "quat", "quat",
                            resample_hz=-3))

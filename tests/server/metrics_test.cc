@@ -25,13 +25,19 @@ std::string Text(const Metrics& metrics) {
 
 TEST(Metrics, BatchesAddSamplesErrorsByKindAndSizes) {
   Metrics metrics;
-  int64_t errors[kSampleErrorKinds] = {};
-  errors[static_cast<int>(SampleError::kNone)] = 99;  // never counted
-  errors[static_cast<int>(SampleError::kNonFinite)] = 2;
-  errors[static_cast<int>(SampleError::kZeroAxis)] = 1;
-  metrics.RecordBatch(Rpc::kConvert, 10, errors);
-  metrics.RecordBatch(Rpc::kConvert, 5, {});
-  metrics.RecordBatch(Rpc::kConvertStream, 3, errors);
+  auto batch = [](int64_t samples, bool errors) {
+    ConversionSummary b;
+    b.samples_in = samples;
+    if (errors) {
+      b.errors_by_kind[static_cast<int>(SampleError::kNone)] = 99;  // never counted
+      b.errors_by_kind[static_cast<int>(SampleError::kNonFinite)] = 2;
+      b.errors_by_kind[static_cast<int>(SampleError::kZeroAxis)] = 1;
+    }
+    return b;
+  };
+  metrics.RecordBatch(Rpc::kConvert, batch(10, true));
+  metrics.RecordBatch(Rpc::kConvert, batch(5, false));
+  metrics.RecordBatch(Rpc::kConvertStream, batch(3, true));
   const std::string text = Text(metrics);
   EXPECT_THAT(text, HasSubstr("orient_samples_total{method=\"Convert\"} 15\n"));
   EXPECT_THAT(text, HasSubstr("orient_samples_total{method=\"ConvertStream\"} 3\n"));

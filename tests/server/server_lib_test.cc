@@ -10,6 +10,8 @@
 #include "orient/core/spec.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "orient/server/convert_call.h"
+#include "orient/server/converter_cache.h"
 #include "orient/server/proto_convert.h"
 #include "orient/server/status_mapping.h"
 #include "orient/server/work_queue.h"
@@ -155,52 +157,114 @@ TEST(RepresentationToProto, CoversEveryRepresentation) {
 }
 
 TEST(SampleErrorCodeToProto, GivesEveryKindItsOwnCode) {
-  const SampleError kinds[] = {SampleError::kNonFinite, SampleError::kQuaternionNormTooSmall,
-                               SampleError::kMatrixNotOrthonormal, SampleError::kMatrixReflection,
-                               SampleError::kMatrixDegenerate, SampleError::kZeroAxis};
   std::vector<int> codes;
-  for (SampleError e : kinds) {
+  for (SampleError e : kSampleErrors) {
     const v1::SampleErrorCode code = SampleErrorCodeToProto(e);
     EXPECT_NE(code, v1::SAMPLE_ERROR_CODE_UNSPECIFIED) << SampleErrorName(e);
     codes.push_back(code);
   }
+  EXPECT_EQ(codes.size(), static_cast<size_t>(kSampleErrorKinds - 1));
   std::sort(codes.begin(), codes.end());
   EXPECT_EQ(std::unique(codes.begin(), codes.end()), codes.end());
+  EXPECT_EQ(SampleErrorCodeToProto(SampleError::kNone), v1::SAMPLE_ERROR_CODE_UNSPECIFIED);
 }
 
-TEST(BatchConverter, ReusesTheResultsBuffers) {
+TEST(ResultWriter, ReusesTheResultsBuffers) {
   absl::StatusOr<Converter> c = Converter::Create("quat", "ypr");
   ASSERT_TRUE(c.ok()) << c.status();
-  BatchConverter batches{ServiceOptions()};
   v1::BatchResult result;
-  v1::SampleBatch big;
+  BatchReport report;
   const std::vector<double> q = server_testing::RandomQuaternions(1000, 1);
-  big.mutable_values()->Add(q.begin(), q.end());
-  ASSERT_TRUE(batches.Convert(*c, big, &result).ok());
+  {
+    ResultWriter sink(&result);
+    ASSERT_TRUE(c->Convert(q, {}, &sink, &report).ok());
+  }
   const double* data = result.values().data();
   const int capacity = result.values().Capacity();
-  v1::SampleBatch small;
-  small.mutable_values()->Add(q.begin(), q.begin() + 400);
-  ASSERT_TRUE(batches.Convert(*c, small, &result).ok());
+  ResultWriter sink(&result);
+  ASSERT_TRUE(c->Convert(absl::MakeConstSpan(q).subspan(0, 400), {}, &sink, &report).ok());
+  FinishResult(*c, report, &result);
   EXPECT_EQ(result.values().data(), data);
   EXPECT_EQ(result.values().Capacity(), capacity);
   EXPECT_EQ(result.sample_count(), 100u);
-  EXPECT_EQ(batches.samples(), 1100);
+  EXPECT_EQ(result.output_count(), 100u);
+  EXPECT_EQ(result.gimbal_lock_size(), 100);  // ypr carries a flag per sample
+  EXPECT_EQ(result.values_size(), 300);
 }
 
-TEST(BatchConverter, ResultOverTheMessageLimitIsResourceExhausted) {
-  absl::StatusOr<Converter> c = Converter::Create("quat", "matrix");
-  ASSERT_TRUE(c.ok()) << c.status();
+TEST(ConvertCall, ResultOverTheMessageLimitIsResourceExhausted) {
   ServiceOptions options;
   options.max_message_bytes = 8 * 1024;
-  BatchConverter batches(options);
-  v1::BatchResult result;
-  v1::SampleBatch batch;
+  ConverterCache cache(4);
+  v1::ConvertRequest request;
+  request.mutable_from()->set_text("quat");
+  request.mutable_to()->set_text("matrix");
   const std::vector<double> q = server_testing::RandomQuaternions(200, 2);  // 6.4 KB in
-  batch.mutable_values()->Add(q.begin(), q.end());
-  absl::Status s = batches.Convert(*c, batch, &result);  // 14.4 KB out
+  request.mutable_batch()->mutable_values()->Add(q.begin(), q.end());
+  v1::ConvertResponse response;
+  ConversionSummary counts;
+  absl::Status s = ConvertCall(request, options, &cache, &response, &counts);  // 14.4 KB out
   EXPECT_EQ(s.code(), absl::StatusCode::kResourceExhausted);
   EXPECT_THAT(std::string(s.message()), HasSubstr("max_message_bytes"));
+}
+
+TEST(ConvertCall, CountsTheBatchAndPrefixesItsFieldPath) {
+  ServiceOptions options;
+  ConverterCache cache(4);
+  v1::ConvertRequest request;
+  request.mutable_from()->set_text("quat");
+  request.mutable_to()->set_text("ypr:deg");
+  request.set_source_id("imu0");
+  for (double v : {1, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0}) request.mutable_batch()->add_values(v);
+  v1::ConvertResponse response;
+  ConversionSummary counts;
+  ASSERT_TRUE(ConvertCall(request, options, &cache, &response, &counts).ok());
+  EXPECT_EQ(counts.samples_in, 3);
+  EXPECT_EQ(counts.errors(), 1);
+  EXPECT_EQ(counts.errors_by_kind[static_cast<int>(SampleError::kQuaternionNormTooSmall)], 1);
+  EXPECT_EQ(response.conversion().to(), "ypr:deg");
+  EXPECT_EQ(response.source_id(), "imu0");
+  ASSERT_EQ(response.result().errors_size(), 1);
+  EXPECT_EQ(response.result().errors(0).index(), 1u);
+
+  request.mutable_batch()->add_values(1);  // 13 values
+  absl::Status s = ConvertCall(request, options, &cache, &response, &counts);
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(s.message()),
+              HasSubstr("batch.values: 13 values are not a whole number of samples of 4"));
+}
+
+TEST(ConverterCache, GivesTheSameConverterForTheSameSpecsAndStaysBounded) {
+  ConverterCache cache(2);
+  auto spec = [](const char* text) {
+    v1::Spec s;
+    s.set_text(text);
+    return s;
+  };
+  absl::StatusOr<std::shared_ptr<const ConverterCache::Entry>> a =
+      cache.Get(spec("quat@ned"), spec("ypr:deg@ros"));
+  ASSERT_TRUE(a.ok()) << a.status();
+  EXPECT_EQ((*a)->info.from(), "quat@ned");
+  EXPECT_EQ((*a)->info.to(), "ypr:deg@ros");
+  EXPECT_EQ((*a)->converter.output_width(), 3);
+  absl::StatusOr<std::shared_ptr<const ConverterCache::Entry>> again =
+      cache.Get(spec("quat@ned"), spec("ypr:deg@ros"));
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(a->get(), again->get());
+  // The sides are part of the key: swapped specs are another converter.
+  ASSERT_TRUE(cache.Get(spec("ypr:deg@ros"), spec("quat@ned")).ok());
+  ASSERT_TRUE(cache.Get(spec("quat"), spec("matrix")).ok());
+  EXPECT_EQ(cache.size(), 2u);  // the least recently used went first
+  absl::StatusOr<std::shared_ptr<const ConverterCache::Entry>> evicted =
+      cache.Get(spec("quat@ned"), spec("ypr:deg@ros"));
+  ASSERT_TRUE(evicted.ok());
+  EXPECT_NE(a->get(), evicted->get());
+  // Bad specs are refused with the field, and not kept.
+  absl::StatusOr<std::shared_ptr<const ConverterCache::Entry>> bad =
+      cache.Get(spec("quat"), spec("ypr:degs"));
+  EXPECT_EQ(bad.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(bad.status().message()), HasSubstr("to: spec 'ypr:degs'"));
+  EXPECT_EQ(cache.size(), 2u);
 }
 
 TEST(ToGrpcStatus, KeepsCodeAndMessage) {

@@ -438,13 +438,13 @@ TEST_F(StreamOptionsTest, BadOptionsEndTheStreamWithInvalidArgument) {
     StreamRun run = RunStream(stub_.get(), {Request(1, {1, 0, 0, 0}, {1}, "quat", "quat", &o)});
     EXPECT_EQ(run.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
     EXPECT_THAT(run.status.error_message(), HasSubstr("options"));
-    EXPECT_THAT(run.status.error_message(), HasSubstr("resample_hz -5"));
+    EXPECT_THAT(run.status.error_message(), HasSubstr("options.resample_hz: -5 is not 0 (off)"));
   }
   {
     Options o = Make(false, 0, -1);
     StreamRun run = RunStream(stub_.get(), {Request(1, {}, {}, "quat", "quat", &o)});
     EXPECT_EQ(run.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-    EXPECT_THAT(run.status.error_message(), HasSubstr("max_gap_ns -1"));
+    EXPECT_THAT(run.status.error_message(), HasSubstr("options.max_gap_ns: -1 is not 0 (no limit) or more"));
   }
   {
     // Resampling without timestamps names what is missing.

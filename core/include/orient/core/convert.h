@@ -10,11 +10,15 @@
 // → the frame change (frames.h) → values in `to`. Outputs follow docs/conventions.md §3
 // (canonical quaternion sign, angle ranges, gimbal-lock flag). A bad sample (§4) gets its
 // SampleStatus and NaN outputs; the samples around it are unaffected.
+//
+// A Converter is a cheap handle: copies share what never changes for its life (both specs,
+// their canonical text and value names, the frame change, the kernels' layouts).
 #ifndef ORIENT_CORE_CONVERT_H_
 #define ORIENT_CORE_CONVERT_H_
 
 #include <cstdint>
-#include <optional>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -22,42 +26,10 @@
 #include "absl/strings/string_view.h"
 #include "absl/types/span.h"
 #include "orient/core/frames.h"
+#include "orient/core/output.h"
 #include "orient/core/spec.h"
 
 namespace orient {
-
-// Why one sample was rejected (docs/conventions.md §4).
-enum class SampleError : uint8_t {
-  kNone = 0,
-  kNonFinite,               // a value is NaN or infinite
-  kQuaternionNormTooSmall,  // norm below kMinQuaternionNorm
-  kMatrixNotOrthonormal,    // MᵀM − I beyond kOrthonormalTolerance
-  kMatrixReflection,        // det < 0
-  kMatrixDegenerate,        // orthonormalize: the nearest rotation is not unique
-  kZeroAxis,                // axis–angle with a zero axis and a non-zero angle
-  kTimestampOutOfOrder,     // streams: a timestamp not after the previous sample's
-};
-
-
-// The number of SampleError values, for tables indexed by kind.
-inline constexpr int kSampleErrorKinds = 8;
-
-// A stable snake_case name for logs and metrics ("non_finite", …).
-absl::string_view SampleErrorName(SampleError e);
-
-// What happened to one sample. Trivially copyable, 16 bytes (a batch writes one per sample),
-// no allocation.
-struct SampleStatus {
-  SampleError error = SampleError::kNone;
-  bool gimbal_lock = false;  // Euler outputs only: the sample was gimbal-locked
-  uint8_t value_index = 0;   // kNonFinite: the first bad value's index in the sample
-  // The bad value, the norm, the orthonormality error or the det; for
-  // kTimestampOutOfOrder, how many ns the timestamp lies before the previous sample's (≥ 0).
-  double detail = 0;
-
-  bool ok() const { return error == SampleError::kNone; }
-};
-static_assert(sizeof(SampleStatus) == 16, "a batch writes one SampleStatus per sample");
 
 class Converter {
  public:
@@ -65,14 +37,37 @@ class Converter {
   static absl::StatusOr<Converter> Create(const Spec& from, const Spec& to);
   static absl::StatusOr<Converter> Create(absl::string_view from, absl::string_view to);
 
-  const Spec& from() const { return from_; }
-  const Spec& to() const { return to_; }
-  int input_width() const { return in_width_; }    // values per input sample
-  int output_width() const { return out_width_; }  // values per output sample
+  const Spec& from() const;
+  const Spec& to() const;
+  // The canonical text of each spec (FormatSpec).
+  const std::string& from_text() const;
+  const std::string& to_text() const;
+  int input_width() const;   // values per input sample
+  int output_width() const;  // values per output sample
+  // The names of one sample's values, in order (ValueNames).
+  const std::vector<std::string>& input_value_names() const;
+  const std::vector<std::string>& output_value_names() const;
+  // True if each output carries a gimbal-lock flag (HasGimbalFlags of `to`).
+  bool has_gimbal_flags() const;
 
-  // Converts in.size() / input_width() samples. Errors (kInvalidArgument), before any
-  // sample is touched: in.size() not a multiple of input_width() (naming both counts);
-  // out or status of the wrong size. Otherwise OK, with one SampleStatus per sample.
+  // Checks the shape of a batch: `value_count` values of whole samples and either no
+  // timestamps or one per sample. Returns the sample count. Errors (kInvalidArgument) start
+  // with the argument they are about, so a caller can prefix its own path:
+  // "values: 5 values are not a whole number of samples of 4 (spec 'quat', values w x y z)",
+  // "timestamps_ns: 3 timestamps for 2 samples; give none or one per sample".
+  absl::StatusOr<size_t> CheckBatch(size_t value_count, size_t timestamp_count) const;
+
+  // Converts one batch: `values` holds N samples of input_width(); `timestamps_ns` is empty
+  // or holds N, copied to the outputs. The outputs go into `sink` (N of them, with gimbal
+  // flags when has_gimbal_flags()); `report` gets a status per sample and the batch's counts
+  // (no gaps: a batch alone has no timestamp order). Errors: those of CheckBatch, before any
+  // sample is touched.
+  absl::Status Convert(absl::Span<const double> values, absl::Span<const int64_t> timestamps_ns,
+                       OutputSink* sink, BatchReport* report) const;
+
+  // Converts in.size() / input_width() samples into `out` and `status`. Errors
+  // (kInvalidArgument), before any sample is touched: those of CheckBatch; out or status of
+  // the wrong size. Otherwise OK, with one SampleStatus per sample.
   absl::Status ConvertBatch(absl::Span<const double> in, absl::Span<double> out,
                             absl::Span<SampleStatus> status) const;
 
@@ -99,18 +94,20 @@ class Converter {
   absl::Status SampleToStatus(const SampleStatus& s) const;
 
  private:
-  Converter(Spec from, Spec to, std::optional<FrameChange> change);
-  absl::StatusOr<size_t> CheckSizes(absl::Span<const double> in, size_t out_size,
-                                    size_t out_per_sample, size_t status_size) const;
-  template <typename Sink>
-  void DecodeTiles(absl::Span<const double> in, size_t n, absl::Span<SampleStatus> status,
-                   bool unit, Sink sink) const;
+  friend class StreamConverter;  // converts batches whose shape it has checked itself
+  struct Impl;
+  explicit Converter(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
 
-  Spec from_;
-  Spec to_;
-  std::optional<FrameChange> change_;
-  int in_width_;
-  int out_width_;
+  // ConvertBatch, ToQuaternions and FromQuaternions for `n` samples of a checked shape.
+  void ConvertChecked(const double* in, size_t n, double* out, SampleStatus* status) const;
+  void ToQuaternionsChecked(const double* in, size_t n, double* q, SampleStatus* status) const;
+  void FromQuaternionsChecked(const double* q, size_t n, double* out,
+                              SampleStatus* status) const;
+  template <typename Sink>
+  void DecodeTiles(const double* in, size_t n, SampleStatus* status, bool unit,
+                   Sink sink) const;
+
+  std::shared_ptr<const Impl> impl_;
 };
 
 }  // namespace orient

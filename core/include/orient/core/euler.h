@@ -53,6 +53,11 @@ class EulerSequence {
   bool proper() const { return axes_[0] == axes_[2]; }
   // "ZYX" for intrinsic, "zyx" for extrinsic.
   std::string ToString() const;
+  // The rotation the angles stand for: "R = Rz(a1)*Ry(a2)*Rx(a3)" for ZYX,
+  // "R = Rz(a3)*Ry(a2)*Rx(a1)" for xyz (Rk(a): the rotation by a about axis k).
+  std::string Formula() const;
+  // The output range of a2: "[-pi/2, pi/2]" (Tait–Bryan) or "[0, pi]" (proper).
+  const char* MiddleAngleRange() const { return proper() ? "[0, pi]" : "[-pi/2, pi/2]"; }
 
   friend bool operator==(const EulerSequence& a, const EulerSequence& b) {
     return a.axes_ == b.axes_ && a.intrinsic_ == b.intrinsic_;

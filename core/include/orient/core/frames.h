@@ -63,6 +63,9 @@ class Frame {
   // Parses "PRESET" (lowercase name) or "WORLD/BODY" (two triads). Errors (kInvalidArgument)
   // name the unknown preset, the bad letter, or a world and body of different handedness.
   static absl::StatusOr<Frame> Parse(absl::string_view text);
+  // The preset of that name (Presets()). Errors (kInvalidArgument) name the unknown name, and
+  // say so when it is triads instead.
+  static absl::StatusOr<Frame> FromPreset(absl::string_view name);
   // Builds a frame from its two triads (same rule on handedness).
   static absl::StatusOr<Frame> FromTriads(const Triad& world, const Triad& body);
 
@@ -91,6 +94,17 @@ struct PresetInfo {
 
 // Every preset of docs/conventions.md §5, in the order of its table.
 absl::Span<const PresetInfo> Presets();
+
+// A letter a triad may use: what the axis points at.
+struct FrameLetterInfo {
+  char letter;          // uppercase: F B L R U D, or the world-only compass aliases N S E W
+  Direction direction;  // N S E W are F B R L
+  const char* meaning;  // "forward", …, "north (= forward)"
+  bool world_only;      // N S E W
+};
+
+// Every letter, the six directions first; Triad::Parse reads this table.
+absl::Span<const FrameLetterInfo> FrameLetters();
 
 // The change of an orientation from one frame to another.
 class FrameChange {

@@ -1,10 +1,10 @@
 // Spec: what a list of numbers means, parsed from and printed to the text form
-// REPR[:OPTION]...[@FRAME] of docs/conventions.md §2.
+// REPR[:OPTION]...[@FRAME] of docs/conventions.md §2, or built field by field.
 //
 //   ORIENT_ASSIGN_OR_RETURN(Spec s, ParseSpec("euler:ZYX:deg@ned"));
 //   FormatSpec(s) == "euler:ZYX:deg@ned"; ValueCount(s) == 3
 //
-// Representations and their values, in order:
+// The representations, their values and options are the catalogue's (spec_catalog.h):
 //   quat       w x y z (default, option `wxyz`) or x y z w (option `xyzw`)
 //   euler:SEQ  a1 a2 a3 (SEQ: see euler.h)
 //   ypr        yaw pitch roll   = euler:ZYX
@@ -21,6 +21,7 @@
 #ifndef ORIENT_CORE_SPEC_H_
 #define ORIENT_CORE_SPEC_H_
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,27 +29,14 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
-#include "absl/types/span.h"
 #include "orient/core/euler.h"
 #include "orient/core/frames.h"
+#include "orient/core/spec_catalog.h"
 
 namespace orient {
 
-enum class Representation : uint8_t {
-  kQuaternion,
-  kEuler,
-  kYpr,
-  kRpy,
-  kMatrix,
-  kAxisAngle,
-  kRotationVector,
-  kMrp,
-};
-
-enum class AngleUnit : uint8_t { kRadians, kDegrees };
-enum class QuaternionOrder : uint8_t { kWxyz, kXyzw };
-enum class MatrixOrder : uint8_t { kRowMajor, kColMajor };
-
+// A spec, resolved: every option at its value (default or given). ParseSpec and BuildSpec make
+// only valid ones; Converter::Create checks one built by hand (ValidateSpec).
 struct Spec {
   Representation representation = Representation::kQuaternion;
   std::optional<EulerSequence> sequence;  // required for kEuler, absent otherwise
@@ -60,24 +48,44 @@ struct Spec {
   std::optional<Frame> frame;
 };
 
+enum class EulerKind : uint8_t { kIntrinsic, kExtrinsic };
+
+// A spec field by field, as orient.v1 StructuredSpec carries it. Unlike Spec, a field left
+// unset differs from one set to its default: `unit = kRadians` on a quat is refused, as the
+// text `quat:rad` is.
+struct SpecFields {
+  std::optional<Representation> representation;  // required
+  std::optional<std::array<Axis, 3>> euler_axes;  // euler only, with euler_kind
+  std::optional<EulerKind> euler_kind;
+  std::optional<AngleUnit> unit;
+  std::optional<QuaternionOrder> quaternion_order;
+  std::optional<MatrixOrder> matrix_order;
+  bool orthonormalize = false;  // true: the option is given
+  bool passive = false;
+  // The frame: a preset name, or world and body triads; at most one of the two.
+  std::optional<std::string> preset;
+  struct Triads {
+    std::string world;
+    std::string body;
+  };
+  std::optional<Triads> triads;
+};
+
 // Parses the text form. See the top of this file.
 absl::StatusOr<Spec> ParseSpec(absl::string_view text);
 
-// Prints the canonical text form: default options omitted, the others in a fixed order
-// (sequence, unit, order, orthonormalize, passive), then the frame. ParseSpec(FormatSpec(s))
-// gives s back.
+// Builds a spec from its fields by the rules of the text form. Errors (kInvalidArgument) start
+// with the field's name as SpecFields (and StructuredSpec) spell it, so a caller can prefix
+// its own path: "unit: option 'deg' does not apply to quat (it holds no angle)".
+absl::StatusOr<Spec> BuildSpec(const SpecFields& fields);
+
+// Prints the canonical text form: default options omitted, the others in the catalogue's
+// order (sequence, unit, order, orthonormalize, passive), then the frame.
+// ParseSpec(FormatSpec(s)) gives s back.
 std::string FormatSpec(const Spec& spec);
 
-// Checks a structured spec (as one from the wire) by the same rules as the parser.
+// Checks a spec built by hand by the same rules (the messages of the text form).
 absl::Status ValidateSpec(const Spec& spec);
-
-// The text name of a representation ("quat", "euler", …) and back.
-absl::string_view RepresentationName(Representation r);
-std::optional<Representation> RepresentationFromName(absl::string_view name);
-// Every representation, in the order of the enum.
-absl::Span<const Representation> AllRepresentations();
-// True if the representation holds an angle (euler, ypr, rpy, axisangle, rotvec).
-bool HasAngle(Representation r);
 
 // The number of values one sample of this spec holds (4, 3, 9, …).
 int ValueCount(const Spec& spec);

@@ -2,7 +2,7 @@
 // timestamps, gaps and resampling onto a fixed time grid.
 //
 //   ORIENT_ASSIGN_OR_RETURN(StreamConverter s, StreamConverter::Create(converter, options));
-//   StreamOutput out;
+//   StreamOutput out;   // or an OutputSink of the caller's, and a BatchReport
 //   ORIENT_RETURN_IF_ERROR(s.Process(values, timestamps_ns, &out));  // batch after batch
 //
 // Conventions:
@@ -16,8 +16,7 @@
 //    each by Slerp (slerp.h) between the two input samples that bracket it, computed in the
 //    `to` frame. Grid points inside a gap are reported as skipped, never invented; so is an
 //    interval that would need more than kMaxGridPointsPerInterval points. A grid point is
-//    emitted as soon as the input sample after it arrives, so nothing is ever held back and
-//    Finish() has nothing left to flush.
+//    emitted as soon as the input sample after it arrives, so nothing is ever held back.
 //  - Continuity (continuity.h) applies to the outputs, after resampling.
 #ifndef ORIENT_CORE_STREAM_H_
 #define ORIENT_CORE_STREAM_H_
@@ -42,33 +41,21 @@ struct StreamOptions {
   int64_t max_gap_ns = 0;   // > 0: report larger gaps, and never resample across them
 };
 
-// Errors (kInvalidArgument) for a negative, NaN or too high (> 1e9 Hz) rate, or a negative gap.
+// Errors (kInvalidArgument), each naming its field: a negative, NaN or too high (> 1e9 Hz)
+// resample_hz, a negative max_gap_ns.
 absl::Status ValidateStreamOptions(const StreamOptions& options);
 
-struct Gap {
-  int64_t from_ns;                 // the good sample before the gap
-  int64_t to_ns;                   // the good sample after it
-  int64_t skipped_grid_points;     // resampling: grid points not output (0 otherwise)
-};
+// The running totals of a stream.
+using StreamSummary = ConversionSummary;
 
-struct StreamSummary {
-  int64_t samples_in = 0;
-  int64_t samples_out = 0;
-  int64_t errors_by_kind[kSampleErrorKinds] = {};  // indexed by SampleError
-  int64_t gimbal_locked = 0;                       // outputs flagged locked
-  int64_t gaps = 0;
-  int64_t skipped_grid_points = 0;
-
-  int64_t errors() const;
-};
-
-// What one Process call produced. Reused from call to call without reallocating.
+// What one Process call produced, in vectors of its own (OutputSink's simplest form). Reused
+// from call to call without reallocating.
 struct StreamOutput {
   // Output samples: without resampling one per input sample (a rejected one is NaN); with
   // resampling one per grid point reached.
   std::vector<double> values;
   std::vector<int64_t> timestamps_ns;  // one per output (empty without input timestamps)
-  std::vector<bool> gimbal_lock;       // one per output
+  std::vector<uint8_t> gimbal_lock;    // one per output: 1 if locked
   std::vector<SampleStatus> input_status;  // one per input sample
   std::vector<Gap> gaps;                   // gaps that ended in this batch
   int output_count = 0;
@@ -78,6 +65,7 @@ struct StreamOutput {
 
 class StreamConverter {
  public:
+  // Errors: those of ValidateStreamOptions.
   static absl::StatusOr<StreamConverter> Create(Converter converter, StreamOptions options);
 
   // Changes the conversion from the next sample on. Continuity and the interpolation anchor
@@ -85,20 +73,19 @@ class StreamConverter {
   // position carry on, so no grid time is output twice.
   void SetConverter(Converter converter);
 
-  // Converts one batch: in holds N·input_width values; timestamps_ns is empty or holds N.
-  // Errors (kInvalidArgument), before any state changes: a value count that is not a
-  // multiple of the width; a timestamp count other than 0 or N; resampling without
-  // timestamps. Bad samples are reported in out->input_status, not as errors.
-  absl::Status Process(absl::Span<const double> in, absl::Span<const int64_t> timestamps_ns,
+  // Converts one batch: `values` holds N samples of the input width; `timestamps_ns` is empty
+  // or holds N. The outputs go into `sink`: one per input sample, or with resampling one per
+  // grid point this batch reached, each with its timestamp (when the batch has them) and its
+  // gimbal flag (when the output carries them). `report` gets a status per input sample (bad
+  // samples are reported there, not as errors), the gaps that ended in this batch and its
+  // counts; summary() adds them up. Errors (kInvalidArgument), before any state changes:
+  // those of Converter::CheckBatch, and "timestamps_ns: …" for a resampling stream's batch
+  // without timestamps.
+  absl::Status Process(absl::Span<const double> values, absl::Span<const int64_t> timestamps_ns,
+                       OutputSink* sink, BatchReport* report);
+  // The same into `out`'s own vectors.
+  absl::Status Process(absl::Span<const double> values, absl::Span<const int64_t> timestamps_ns,
                        StreamOutput* out);
-
-  // Process without resampling, one output per input, written where the caller wants it (a
-  // response's own buffers, say): out holds N·output_width values and status N. One pass
-  // through the converter; timestamps are checked and gaps found as in Process. Errors: those
-  // of Process, and kFailedPrecondition for a stream that resamples (use Process).
-  absl::Status ProcessInPlace(absl::Span<const double> in,
-                              absl::Span<const int64_t> timestamps_ns, absl::Span<double> out,
-                              absl::Span<SampleStatus> status, std::vector<Gap>* gaps);
 
   const Converter& converter() const { return converter_; }
   const StreamOptions& options() const { return options_; }
@@ -108,12 +95,14 @@ class StreamConverter {
   StreamConverter(Converter converter, StreamOptions options);
   int64_t GridTime(int64_t k) const;
   int64_t FirstGridIndexAtOrAfter(int64_t t) const;
-  // The checks both entry points make; returns the sample count.
-  absl::StatusOr<size_t> CheckBatch(absl::Span<const double> in,
-                                    absl::Span<const int64_t> timestamps_ns) const;
-  // Counts one output and, if its status is ok, its gimbal lock, and with continuous unwraps
-  // it against the previous one (in place).
-  void FinishOutput(absl::Span<double> value, const SampleStatus& status);
+  // The two paths of Process, for a batch of n samples whose shape is checked.
+  void ConvertInPlace(absl::Span<const double> values, absl::Span<const int64_t> timestamps_ns,
+                      size_t n, OutputSink* sink, BatchReport* report);
+  void Resample(absl::Span<const double> values, absl::Span<const int64_t> timestamps_ns,
+                size_t n, OutputSink* sink, BatchReport* report);
+  // Counts one output in `counts` and, if its status is ok, its gimbal lock, and with
+  // continuous unwraps it against the previous one (in place).
+  void FinishOutput(double* value, const SampleStatus& status, ConversionSummary* counts);
 
   Converter converter_;
   StreamOptions options_;
@@ -121,9 +110,9 @@ class StreamConverter {
   StreamSummary summary_;
   // Scratch, reused across calls.
   std::vector<double> quats_;
-  std::vector<SampleStatus> status_;
   std::vector<double> grid_q_;
   std::vector<SampleStatus> grid_status_;
+  std::vector<int64_t> grid_times_;
   // Timestamps and resampling.
   bool has_last_time_ = false;
   int64_t last_time_ns_ = 0;

@@ -1,7 +1,7 @@
 // ConvertStreamReactor: one ConvertStream call, on gRPC's callback API.
 //
 //   // in OrientService::ConvertStream:
-//   return new ConvertStreamReactor(context, options_, &workers_, &registry_, &metrics_);
+//   return new ConvertStreamReactor(context, options_, {&workers_, &streams_, &metrics_, &cache_});
 //
 // The pipeline of one stream, one stage at a time per request:
 //
@@ -17,11 +17,15 @@
 // slowly holds the server to kSlots − 1 batches ahead of it (and gRPC's flow control holds the
 // client), never to unbounded memory.
 //
+// This class is flow control only: what a request means and what its response says is the
+// StreamSession's (stream_session.h), which the reactor feeds one request at a time.
+//
 // Ownership: gRPC creates the reactor through OrientService::ConvertStream and never deletes
 // it; OnDone, called once after every other reaction, deletes it. The object owns its request
-// buffer, the response slots, the stream's StreamConverter (its continuity, timestamp order,
-// resampling grid and summary — state of this stream alone, never shared) and its counters. It is registered with
-// the StreamRegistry from construction until OnDone, which is what lets shutdown reach it.
+// buffer, the response slots and the StreamSession (the stream's converter, continuity,
+// timestamp order, resampling grid and summary — state of this stream alone, never shared).
+// It is registered with the StreamRegistry from construction until OnDone, which is what lets
+// shutdown reach it.
 //
 // Threads: reactions (OnReadDone, OnWriteDone, OnCancel) run on gRPC threads, possibly
 // concurrently; Process runs on a WorkQueue thread, or inside OnReadDone for a batch of at
@@ -57,24 +61,30 @@
 #include "absl/strings/string_view.h"
 #include "absl/synchronization/mutex.h"
 #include "absl/time/time.h"
-#include "orient/core/convert.h"
-#include "orient/core/stream.h"
-#include "orient/v1/convert.pb.h"
+#include "orient/server/converter_cache.h"
 #include "orient/server/metrics.h"
-#include "orient/server/proto_convert.h"
 #include "orient/server/service_options.h"
 #include "orient/server/stream_registry.h"
+#include "orient/server/stream_session.h"
 #include "orient/server/work_queue.h"
+#include "orient/v1/convert.pb.h"
 
 namespace orient::server {
 
 class ConvertStreamReactor final
     : public grpc::ServerBidiReactor<v1::ConvertStreamRequest, v1::ConvertStreamResponse> {
  public:
-  // Registers with `registry` and starts the first read. `workers`, `registry` and `metrics`
-  // must outlive the call (the service owns them).
+  // What the reactor shares with the service, which owns all of it and must outlive the call.
+  struct Shared {
+    WorkQueue* workers;
+    StreamRegistry* registry;
+    Metrics* metrics;
+    ConverterCache* cache;
+  };
+
+  // Registers with the registry and starts the first read.
   ConvertStreamReactor(grpc::CallbackServerContext* context, const ServiceOptions& options,
-                       WorkQueue* workers, StreamRegistry* registry, Metrics* metrics);
+                       Shared shared);
 
   // Stops the stream: no further read; the request being converted, if any, and every queued
   // response are still written; then the call finishes with `code` and `message`. Safe from
@@ -97,11 +107,9 @@ class ConvertStreamReactor final
   using Request = v1::ConvertStreamRequest;
   using Response = v1::ConvertStreamResponse;
 
-  // Runs on a WorkQueue thread: converts request_ into current_, then queues it.
+  // Runs on a WorkQueue thread (or inline for a small batch): answers request_ into current_
+  // through the session, then queues it.
   void Process();
-  // The conversion itself: options (first request), specs (first or changed), source id,
-  // batch.
-  absl::Status Handle(Response* response);
   // Starts the next read and write that the state allows, and returns the status to Finish
   // with (after mu_ is released) when the stream is over.
   std::optional<grpc::Status> ContinueLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
@@ -109,9 +117,8 @@ class ConvertStreamReactor final
 
   // Fixed at construction.
   grpc::CallbackServerContext* const context_;  // valid until OnDone
-  WorkQueue* const workers_;
-  StreamRegistry* const registry_;
-  Metrics* const metrics_;
+  const ServiceOptions& options_;               // the service's
+  const Shared shared_;
   const int64_t id_;
   const std::string peer_;
   const absl::Time start_;
@@ -122,17 +129,7 @@ class ConvertStreamReactor final
   Request request_;
   Response* current_ = nullptr;  // the slot Process fills
   absl::Time read_at_;           // when request_ was read, for the per-message latency
-  std::optional<StreamConverter> stream_;  // set by the first valid request
-  StreamOptions stream_options_;           // from the first request
-  BatchConverter batches_;
-  const int inline_limit_;  // ServiceOptions::inline_samples
-  std::string source_id_;
-  std::string from_text_;  // canonical specs in force, for the logs
-  std::string to_text_;
-  int64_t spec_changes_ = 0;
-  int64_t requests_ = 0;
-  bool logged_start_ = false;
-  StreamSummary counted_;  // the part of the summary already added to metrics_
+  StreamSession session_;
 
   absl::Mutex mu_;
   std::array<Response, kSlots> slots_;

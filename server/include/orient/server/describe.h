@@ -1,5 +1,6 @@
-// Describe: the catalog a client or UI discovers specs from, built once from the core library
-// (representations, sequences, presets, value names, tolerances) and the server's limits.
+// Describe: the catalog a client or UI discovers specs from, built once from the core's own
+// tables (spec_catalog.h: representations, options; euler.h: sequences; frames.h: letters and
+// presets; the tolerances) and the server's limits.
 //
 //   v1::DescribeResponse d = BuildDescribeResponse(options);
 //   d.presets(1).name() == "ned"; d.presets(1).world() == "NED"
@@ -11,8 +12,8 @@
 
 namespace orient::server {
 
-// Returns the full Describe answer. Which option applies to which representation is asked of
-// the core parser itself (ParseSpec of "REPR:OPTION"), so the catalog cannot drift from it.
+// Returns the full Describe answer. Every line of it is read from the tables the core's
+// parser reads, so it cannot drift from what the server accepts.
 v1::DescribeResponse BuildDescribeResponse(const ServiceOptions& options);
 
 }  // namespace orient::server

@@ -1,7 +1,7 @@
 // Metrics: orientd's Prometheus metrics, and MetricsServer, which serves them over HTTP.
 //
 //   Metrics metrics;                                   // owned by OrientService
-//   metrics.RecordBatch(Rpc::kConvert, n, errors_by_kind);
+//   metrics.RecordBatch(Rpc::kConvert, report.counts);   // the core's ConversionSummary
 //   metrics.RecordRpcEnd(Rpc::kConvert, absl::StatusCode::kOk, latency);
 //   absl::StatusOr<std::unique_ptr<MetricsServer>> http =
 //       MetricsServer::Start("127.0.0.1:9464", metrics);   // GET /metrics
@@ -9,7 +9,8 @@
 // The service calls these at the end of a call or of a batch, never per sample: every metric
 // is one of prometheus-cpp's counters, gauges or histograms (atomics, or one short lock per
 // histogram observation), looked up once at construction. The names, types and labels are
-// listed in docs/deploy.md. Metrics knows nothing of protobuf or specs: callers hand it counts.
+// listed in docs/deploy.md. Metrics knows nothing of protobuf or specs: callers hand it the
+// core's counts.
 #ifndef ORIENT_SERVER_METRICS_H_
 #define ORIENT_SERVER_METRICS_H_
 
@@ -23,7 +24,7 @@
 #include "absl/strings/string_view.h"
 #include "absl/time/time.h"
 #include "absl/types/span.h"
-#include "orient/core/convert.h"
+#include "orient/core/output.h"
 
 namespace prometheus {
 class Counter;
@@ -49,10 +50,9 @@ class Metrics {
   Metrics(const Metrics&) = delete;
   Metrics& operator=(const Metrics&) = delete;
 
-  // One accepted batch of `samples` input samples (a Convert request, or one request of a
-  // stream), of which errors_by_kind[k] were rejected with SampleError k (indexed by
-  // SampleError, kSampleErrorKinds entries or fewer; [0], kNone, is ignored).
-  void RecordBatch(Rpc rpc, int64_t samples, absl::Span<const int64_t> errors_by_kind);
+  // One accepted batch (a Convert request, or one request of a stream): its input samples
+  // and its rejected samples by kind, from the core's counts of that batch.
+  void RecordBatch(Rpc rpc, const ConversionSummary& batch);
 
   // One message of a ConvertStream: from its read to its response being ready to send.
   void RecordStreamMessage(absl::Duration latency);

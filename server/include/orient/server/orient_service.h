@@ -5,9 +5,10 @@
 //   ...
 //   service.StopStreams(absl::StatusCode::kUnavailable, "shutting down");  // end of grace
 //
-// Each handler is a few lines: it hands the request to proto_convert.h (specs, batches) and the
-// core batch API, on the WorkQueue, and finishes with ToGrpcStatus. The stream is
-// ConvertStreamReactor. The service must outlive the grpc::Server it is registered with
+// Each handler is a few lines: it authenticates the call, hands a unary Convert to ConvertCall
+// (convert_call.h) — inline for a small batch, on the WorkQueue otherwise — and finishes with
+// ToGrpcStatus. A stream is a ConvertStreamReactor. Both read their converters from one
+// ConverterCache. The service must outlive the grpc::Server it is registered with
 // (destroy it after Server::Wait returns).
 //
 // With RequireTokens, every call (Convert, ConvertStream, Describe) first checks its bearer
@@ -28,6 +29,7 @@
 #include "absl/synchronization/notification.h"
 #include "absl/time/time.h"
 #include "orient/v1/orient_service.grpc.pb.h"
+#include "orient/server/converter_cache.h"
 #include "orient/server/metrics.h"
 #include "orient/server/service_options.h"
 #include "orient/server/stream_registry.h"
@@ -70,10 +72,15 @@ class OrientService final : public v1::OrientService::CallbackService {
  private:
   // OK when no token is required or the call carries an accepted one.
   absl::Status Authenticate(grpc::CallbackServerContext* context) const;
+  // A unary call refused for its token, finished with UNAUTHENTICATED and counted; null when
+  // the call may go on.
+  grpc::ServerUnaryReactor* RefusedUnary(grpc::CallbackServerContext* context, Rpc rpc,
+                                         absl::Time start);
 
   const ServiceOptions options_;
   const v1::DescribeResponse describe_;  // built once
   Metrics metrics_;  // before the streams and workers, which record into it until they end
+  ConverterCache cache_;
   absl::Notification stop_idle_sweep_;
   std::thread idle_sweep_;  // joined by the destructor, before the members below go
   std::shared_ptr<const TokenAuth> tokens_;  // set before serving; null: no token needed

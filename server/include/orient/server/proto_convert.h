@@ -1,15 +1,16 @@
-// Proto ⇄ core: the one file where orient.v1 messages become core types and back.
+// Proto ⇄ core: the one file where orient.v1 messages become core types and back. Translation
+// only: every rule about specs, batches and streams is the core's; this file decodes wire
+// values, prefixes the core's messages with the field path they are about, and writes the
+// core's outputs into responses.
 //
-//   ORIENT_ASSIGN_OR_RETURN(Converter c, ConverterFromProto(req.from(), req.to()));
-//   BatchConverter batches(options.max_batch);
-//   ORIENT_RETURN_IF_ERROR(batches.Convert(c, req.batch(), resp->mutable_result()));
-//
-// The handlers never parse a spec or touch a sample themselves: they call these.
+//   ORIENT_ASSIGN_OR_RETURN(Spec from, SpecFromProto(request.from(), "from"));
+//   ResultWriter sink(response->mutable_result());
+//   ORIENT_RETURN_IF_ERROR(WithPath("batch", converter.Convert(values, times, &sink, &report)));
+//   FinishResult(converter, report, response->mutable_result());
 #ifndef ORIENT_SERVER_PROTO_CONVERT_H_
 #define ORIENT_SERVER_PROTO_CONVERT_H_
 
 #include <cstdint>
-#include <vector>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -17,105 +18,69 @@
 #include "absl/types/span.h"
 #include "orient/core/convert.h"
 #include "orient/core/euler.h"
+#include "orient/core/output.h"
 #include "orient/core/spec.h"
 #include "orient/core/stream.h"
 #include "orient/v1/convert.pb.h"
 #include "orient/v1/spec.pb.h"
-#include "orient/server/service_options.h"
 
 namespace orient::server {
 
-// Returns the core spec of a wire spec: the text form through ParseSpec, the structured form
-// field by field and then ValidateSpec. Errors (kInvalidArgument) start with `field` ("from",
-// "to") and quote the offending word or name the offending field, e.g.
-// "from: unknown option 'degs' in spec 'euler:ZYX:degs'".
+// `path.message`, same code, for a core message that starts with the name of the field it is
+// about: "values: …" under "batch" is "batch.values: …".
+absl::Status WithPath(absl::string_view path, const absl::Status& status);
+
+// Returns the core spec of a wire spec: the text through ParseSpec, the structured form
+// through BuildSpec. Errors (kInvalidArgument) start with `field` ("from", "to") and name the
+// word or the field, e.g. "from: spec 'euler:ZYX:degs': unknown option 'degs' …",
+// "to.structured.unit: option 'deg' does not apply to quat (it holds no angle)".
 absl::StatusOr<Spec> SpecFromProto(const v1::Spec& spec, absl::string_view field);
 
-// Returns the converter for two wire specs (errors as SpecFromProto, plus a frame on one
-// side only).
-absl::StatusOr<Converter> ConverterFromProto(const v1::Spec& from, const v1::Spec& to);
+// The spec fields of a wire StructuredSpec. Errors (kInvalidArgument): an enum value this
+// server does not know, named by its field ("unit: 99 is not a known value").
+absl::StatusOr<SpecFields> FieldsFromProto(const v1::StructuredSpec& spec);
 
 // Fills `info` with the converter's canonical specs, widths and value names.
 void FillConversionInfo(const Converter& converter, v1::ConversionInfo* info);
 
-// The wire value of a core representation.
+// The wire value of a core representation, Euler sequence and sample error.
 v1::Representation RepresentationToProto(Representation r);
-// The wire axes and kind of a core Euler sequence.
 v1::EulerAxes EulerAxesToProto(const EulerSequence& sequence);
 v1::EulerKind EulerKindToProto(const EulerSequence& sequence);
-
-// The wire code of a core sample error.
 v1::SampleErrorCode SampleErrorCodeToProto(SampleError error);
 
-// Returns the core options of a wire StreamOptions. Errors (kInvalidArgument) name the field
-// and the value: "options.resample_hz -5: expected 0 (off) or a rate in (0, 1e9] Hz".
+// Returns the core options of a wire StreamOptions. Errors (kInvalidArgument) are the core's
+// under "options": "options.resample_hz: -5 is not 0 (off) or a rate in (0, 1e9] Hz".
 absl::StatusOr<StreamOptions> StreamOptionsFromProto(const v1::StreamOptions& options);
 
-// Fills `summary` (cleared first) with the stream's running totals.
-void FillStreamSummary(const StreamSummary& from, v1::StreamSummary* summary);
+// Fills `summary` (cleared first) with the counts of a stream.
+void FillStreamSummary(const ConversionSummary& from, v1::StreamSummary* summary);
+// Replaces `gaps` with the core's.
+void FillGaps(absl::Span<const Gap> from, google::protobuf::RepeatedPtrField<v1::StreamGap>* gaps);
 
-// Whether a batch is small enough to convert on the gRPC thread that received it
-// (ServiceOptions::inline_samples): at most inline_samples × 4 values, a quaternion's width
-// (wider samples count for more, as they cost more). 0 samples inline: never.
-inline bool IsSmall(const v1::SampleBatch& batch, int inline_samples) {
-  return inline_samples > 0 && batch.values_size() <= int64_t{4} * inline_samples;
+// The wire batch's values and timestamps, as the core takes them (no copy).
+inline absl::Span<const double> Values(const v1::SampleBatch& batch) {
+  return absl::MakeConstSpan(batch.values().data(), batch.values_size());
+}
+inline absl::Span<const int64_t> Timestamps(const v1::SampleBatch& batch) {
+  return absl::MakeConstSpan(batch.timestamps_ns().data(), batch.timestamps_ns_size());
 }
 
-// True if the representation's outputs carry gimbal-lock flags (euler, ypr, rpy).
-bool HasGimbalFlags(Representation r);
-
-// Converts wire batches through the core batch API, reusing its buffers and the result's: after
-// the first few batches of a stream, a batch of good samples allocates nothing. One per stream
-// (not thread-safe).
-class BatchConverter {
+// Writes a batch's outputs straight into a BatchResult's fields. Reserve clears the result,
+// keeping the capacity of every repeated field, so a stream's later batches reuse the memory of
+// its earlier ones and nothing is zeroed only to be overwritten.
+class ResultWriter final : public OutputSink {
  public:
-  // options.max_batch: the most samples a batch may hold; options.max_message_bytes: the
-  // largest result this server may send.
-  explicit BatchConverter(const ServiceOptions& options)
-      : max_batch_(options.max_batch), max_result_bytes_(options.max_message_bytes) {}
-
-  // Clears `result` (keeping its capacity) and fills it with the conversion of `batch`: the
-  // values, the gimbal flags where they apply, an error per rejected sample and the timestamps
-  // echoed. Errors (kInvalidArgument), before any sample is converted: a value count that is
-  // not a multiple of the input width, a timestamp count other than the sample count, more
-  // than max_batch samples. Each message names the expected and given counts. Afterwards,
-  // kResourceExhausted if the result would not fit in max_message_bytes (send smaller batches).
-  absl::Status Convert(const Converter& converter, const v1::SampleBatch& batch,
-                       v1::BatchResult* result);
-
-  // The same for one batch of a stream, through its StreamConverter (continuity, timestamp
-  // order, gaps, resampling): `result` gets the stream's outputs (one per input sample, or the
-  // grid points this batch completed), the errors indexed by input sample, and `gaps` (cleared
-  // first) the gaps that ended in this batch. Errors as Convert, plus kInvalidArgument for a
-  // resampling stream's batch without timestamps. The stream's counters are its summary().
-  absl::Status ConvertStream(StreamConverter* stream, const v1::SampleBatch& batch,
-                             v1::BatchResult* result,
-                             google::protobuf::RepeatedPtrField<v1::StreamGap>* gaps);
-
-  // Samples and rejected samples over every Convert call (for the stream's log line).
-  int64_t samples() const { return samples_; }
-  int64_t errors() const { return errors_; }
-  // The rejected samples by kind (indexed by SampleError), for the metrics.
-  absl::Span<const int64_t> errors_by_kind() const { return errors_by_kind_; }
+  explicit ResultWriter(v1::BatchResult* result) : result_(result) {}
+  Buffers Reserve(size_t outputs, int width, bool gimbal_flags, bool timestamps) override;
 
  private:
-  int max_batch_;
-  int64_t max_result_bytes_;
-  // Checks the batch's counts against the input width (the errors Convert documents).
-  absl::StatusOr<int> CheckBatch(const Converter& converter, const v1::SampleBatch& batch) const;
-  // Appends a SampleError per rejected sample of status_[0, n).
-  void AddErrors(const Converter& converter, int n, v1::BatchResult* result);
-  absl::Status CheckResultSize(int n, const v1::BatchResult& result) const;
-  // A resampled stream's outputs into result; its statuses into status_.
-  void CopyResampled(const StreamOutput& o, const Converter& converter, int n,
-                     v1::BatchResult* result);
-
-  std::vector<SampleStatus> status_;  // one per sample, capacity kept between batches
-  StreamOutput stream_out_;  // a resampled stream's output (and any stream's gaps), capacity kept
-  int64_t samples_ = 0;
-  int64_t errors_ = 0;
-  int64_t errors_by_kind_[kSampleErrorKinds] = {};
+  v1::BatchResult* result_;
 };
+
+// Completes a result that a ResultWriter filled: the input sample count, and a SampleError
+// per rejected sample (in index order) with the converter's message.
+void FinishResult(const Converter& converter, const BatchReport& report, v1::BatchResult* result);
 
 }  // namespace orient::server
 

@@ -25,6 +25,9 @@ struct ServiceOptions {
   // Larger batches go to the worker threads, so no gRPC thread is held for long. 0: always
   // the workers.
   int inline_samples = 4096;
+  // The spec pairs whose converters are kept for reuse (ConverterCache); a remote caller
+  // sending one pose a call then pays for the conversion, not for parsing its specs.
+  int converter_cache_entries = 256;
 };
 
 }  // namespace orient::server

@@ -1,0 +1,108 @@
+// What a conversion gives back besides its values: a status per sample (docs/conventions.md
+// §4), the counts of a batch or a stream, the gaps of a stream (§7), and OutputSink, the
+// storage the caller owns that a batch's outputs are written into, once, in place.
+//
+//   BatchReport report;                         // reused from batch to batch
+//   ORIENT_RETURN_IF_ERROR(converter.Convert(values, timestamps_ns, &sink, &report));
+//   report.counts.errors();                     // this batch's rejected samples
+#ifndef ORIENT_CORE_OUTPUT_H_
+#define ORIENT_CORE_OUTPUT_H_
+
+#include <cstddef>
+#include <cstdint>
+#include <iterator>
+#include <vector>
+
+#include "absl/strings/string_view.h"
+#include "absl/types/span.h"
+
+namespace orient {
+
+// Why one sample was rejected (docs/conventions.md §4, §7).
+enum class SampleError : uint8_t {
+  kNone = 0,
+  kNonFinite,               // a value is NaN or infinite
+  kQuaternionNormTooSmall,  // norm below kMinQuaternionNorm
+  kMatrixNotOrthonormal,    // MᵀM − I beyond kOrthonormalTolerance
+  kMatrixReflection,        // det < 0
+  kMatrixDegenerate,        // orthonormalize: the nearest rotation is not unique
+  kZeroAxis,                // axis–angle with a zero axis and a non-zero angle
+  kTimestampOutOfOrder,     // streams: a timestamp not after the previous sample's
+};
+
+// Every SampleError but kNone, in the order of the enum: what tests and tables loop over.
+inline constexpr SampleError kSampleErrors[] = {
+    SampleError::kNonFinite,         SampleError::kQuaternionNormTooSmall,
+    SampleError::kMatrixNotOrthonormal, SampleError::kMatrixReflection,
+    SampleError::kMatrixDegenerate,  SampleError::kZeroAxis,
+    SampleError::kTimestampOutOfOrder,
+};
+// The number of SampleError values, kNone included, for tables indexed by kind.
+inline constexpr int kSampleErrorKinds = static_cast<int>(std::size(kSampleErrors)) + 1;
+static_assert(static_cast<int>(SampleError::kTimestampOutOfOrder) == kSampleErrorKinds - 1,
+              "kSampleErrors lists every SampleError after kNone, in order");
+
+// A stable snake_case name for logs and metrics ("non_finite", …).
+absl::string_view SampleErrorName(SampleError e);
+
+// What happened to one sample. Trivially copyable, 16 bytes (a batch writes one per sample),
+// no allocation.
+struct SampleStatus {
+  SampleError error = SampleError::kNone;
+  bool gimbal_lock = false;  // Euler outputs only: the sample was gimbal-locked
+  uint8_t value_index = 0;   // kNonFinite: the first bad value's index in the sample
+  // The bad value, the norm, the orthonormality error or the det; for
+  // kTimestampOutOfOrder, how many ns the timestamp lies before the previous sample's (≥ 0).
+  double detail = 0;
+
+  bool ok() const { return error == SampleError::kNone; }
+};
+static_assert(sizeof(SampleStatus) == 16, "a batch writes one SampleStatus per sample");
+
+// The counts of one batch or of a whole stream: the one set of counters the service reports
+// (responses, logs and metrics are all derived from it).
+struct ConversionSummary {
+  int64_t samples_in = 0;
+  int64_t samples_out = 0;
+  int64_t errors_by_kind[kSampleErrorKinds] = {};  // indexed by SampleError; [0] stays 0
+  int64_t gimbal_locked = 0;                       // good outputs flagged locked
+  int64_t gaps = 0;
+  int64_t skipped_grid_points = 0;
+
+  int64_t errors() const;
+  ConversionSummary& operator+=(const ConversionSummary& other);
+};
+
+// A step between consecutive good samples of a stream longer than its max_gap_ns.
+struct Gap {
+  int64_t from_ns;              // the good sample before the gap
+  int64_t to_ns;                // the good sample after it
+  int64_t skipped_grid_points;  // resampling: grid points not output (0 otherwise)
+};
+
+// What one batch's conversion did, besides its outputs. Reused from batch to batch: its
+// vectors keep their capacity.
+struct BatchReport {
+  std::vector<SampleStatus> input_status;  // one per input sample
+  std::vector<Gap> gaps;                   // streams: the gaps that ended in this batch
+  ConversionSummary counts;                // this batch alone
+};
+
+// Where a batch's outputs go: storage the caller owns (a response's own fields, say).
+class OutputSink {
+ public:
+  struct Buffers {
+    absl::Span<double> values;          // outputs × width
+    absl::Span<bool> gimbal_lock;       // one per output, or empty when not asked for
+    absl::Span<int64_t> timestamps_ns;  // one per output, or empty when not asked for
+  };
+  virtual ~OutputSink() = default;
+  // Called once per batch before any output is written: room for `outputs` outputs of
+  // `width` values, with a gimbal flag each if `gimbal_flags` and a timestamp each if
+  // `timestamps`. The converter then writes every element of what it asked for.
+  virtual Buffers Reserve(size_t outputs, int width, bool gimbal_flags, bool timestamps) = 0;
+};
+
+}  // namespace orient
+
+#endif  // ORIENT_CORE_OUTPUT_H_
