@@ -897,16 +897,14 @@ TEST(ConvertOne, WrongCountNamesExpectedAndGiven) {
 
 TEST(SampleErrorName, IsStableSnakeCaseAndDistinct) {
   EXPECT_EQ(SampleErrorName(SampleError::kNonFinite), "non_finite");
-  std::set<std::string> names;
-  for (SampleError e :
-       {SampleError::kNone, SampleError::kNonFinite, SampleError::kQuaternionNormTooSmall,
-        SampleError::kMatrixNotOrthonormal, SampleError::kMatrixReflection,
-        SampleError::kMatrixDegenerate, SampleError::kZeroAxis}) {
+  std::set<std::string> names = {std::string(SampleErrorName(SampleError::kNone))};
+  for (SampleError e : kSampleErrors) {
     const std::string name(SampleErrorName(e));
     EXPECT_THAT(name, ::testing::MatchesRegex("[a-z]+(_[a-z]+)*"));
+    EXPECT_NE(name, "unknown");
     names.insert(name);
   }
-  EXPECT_EQ(names.size(), 7u);
+  EXPECT_EQ(names.size(), static_cast<size_t>(kSampleErrorKinds));
 }
 
 }  // namespace

@@ -8,7 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+#include "orient/core/spec_catalog.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/matchers.h"
@@ -383,6 +386,185 @@ TEST(ValidateSpec, RejectsOptionsOnWrongRepresentation) {
 }
 
 // ------------------------------------ Names and counts ------------------------------------
+
+// ------------------------------------ The catalogue --------------------------------------
+
+TEST(SpecCatalog, HasARowPerRepresentationWithItsValues) {
+  ASSERT_EQ(RepresentationCatalog().size(), AllRepresentations().size());
+  for (const RepresentationInfo& r : RepresentationCatalog()) {
+    SCOPED_TRACE(r.name);
+    EXPECT_EQ(&InfoOf(r.representation), &r);
+    EXPECT_EQ(RepresentationFromName(r.name), r.representation);
+    const std::vector<std::string> names = absl::StrSplit(r.value_names, ' ');
+    EXPECT_EQ(static_cast<int>(names.size()), r.value_count);
+    EXPECT_NE(std::string(r.description), "");
+  }
+}
+
+TEST(SpecCatalog, OptionsApplyAsTheContractSays) {
+  // The test's own reading of docs/conventions.md §2 (OptionGroups above), against the table.
+  const std::pair<TestRep, Representation> reps[] = {
+      {TestRep::kQuat, Representation::kQuaternion},
+      {TestRep::kYpr, Representation::kYpr},
+      {TestRep::kRpy, Representation::kRpy},
+      {TestRep::kMatrix, Representation::kMatrix},
+      {TestRep::kAxisAngle, Representation::kAxisAngle},
+      {TestRep::kRotvec, Representation::kRotationVector},
+      {TestRep::kMrp, Representation::kMrp}};
+  for (const auto& [test_rep, rep] : reps) {
+    std::vector<std::string> expected;
+    for (const std::vector<std::string>& group : OptionGroups(test_rep)) {
+      for (const std::string& word : group) {
+        if (!word.empty()) expected.push_back(word);
+      }
+    }
+    std::vector<std::string> actual;
+    for (const OptionInfo* o : OptionsFor(rep)) actual.push_back(o->word);
+    std::sort(expected.begin(), expected.end());
+    std::sort(actual.begin(), actual.end());
+    EXPECT_EQ(actual, expected) << RepresentationName(rep);
+  }
+}
+
+TEST(SpecCatalog, EachGroupHasOneDefaultAndItsWordsConflict) {
+  for (const OptionInfo& o : OptionCatalog()) {
+    SCOPED_TRACE(o.word);
+    EXPECT_EQ(FindOption(o.word), &o);
+    EXPECT_EQ(FindOption(o.group, o.value), &o);
+    int defaults = o.is_default ? 1 : 0;
+    for (const OptionInfo* other : ConflictsOf(o)) {
+      EXPECT_EQ(other->group, o.group);
+      defaults += other->is_default;
+    }
+    // Groups of one word (orthonormalize, passive) are off by default, with no default word.
+    EXPECT_EQ(defaults, ConflictsOf(o).empty() ? 0 : 1);
+  }
+}
+
+TEST(ParseSpec, AnUnknownOptionListsWhatThatRepresentationTakes) {
+  EXPECT_THAT(ParseSpec("quat:wxzy"),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                            "spec 'quat:wxzy': unknown option 'wxzy' for quat (quat takes wxyz, "
+                            "xyzw, passive)"));
+  EXPECT_THAT(ParseSpec("euler:ZYX:degs"),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                            "unknown option 'degs' for euler (euler takes a sequence such as ZYX "
+                            "or xyz, rad, deg, passive)"));
+  EXPECT_THAT(ParseSpec("quat:ZYX"),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                            "option 'ZYX' is an Euler sequence, which quat does not take; "
+                            "euler:ZYX does"));
+}
+
+// ------------------------------------ BuildSpec -------------------------------------------
+
+// The fields of a parsed spec, every option given explicitly only where it is not a default.
+SpecFields FieldsOf(const Spec& s) {
+  SpecFields f;
+  f.representation = s.representation;
+  if (s.sequence) {
+    f.euler_axes = {s.sequence->axis(0), s.sequence->axis(1), s.sequence->axis(2)};
+    f.euler_kind = s.sequence->intrinsic() ? EulerKind::kIntrinsic : EulerKind::kExtrinsic;
+  }
+  if (s.unit != AngleUnit::kRadians) f.unit = s.unit;
+  if (s.quaternion_order != QuaternionOrder::kWxyz) f.quaternion_order = s.quaternion_order;
+  if (s.matrix_order != MatrixOrder::kRowMajor) f.matrix_order = s.matrix_order;
+  f.orthonormalize = s.orthonormalize;
+  f.passive = s.passive;
+  if (s.frame && !s.frame->preset().empty()) f.preset = s.frame->preset();
+  if (s.frame && s.frame->preset().empty()) {
+    f.triads = SpecFields::Triads{s.frame->world().letters(), s.frame->body().letters()};
+  }
+  return f;
+}
+
+TEST(BuildSpec, BuildsEveryValidSpecAsTheTextDoes) {
+  for (const std::string& text : AllValidSpecTexts()) {
+    SCOPED_TRACE(text);
+    absl::StatusOr<Spec> parsed = ParseSpec(text);
+    ASSERT_THAT(parsed, IsOk());
+    absl::StatusOr<Spec> built = BuildSpec(FieldsOf(*parsed));
+    ASSERT_THAT(built, IsOk());
+    ASSERT_EQ(FormatSpec(*built), FormatSpec(*parsed));
+  }
+}
+
+TEST(BuildSpec, AcceptsAnOptionExactlyWhereTheTextDoes) {
+  // Every option on every representation, given explicitly (a default included): the
+  // structured form and the text form agree on which are accepted.
+  for (Representation r : AllRepresentations()) {
+    for (const OptionInfo& o : OptionCatalog()) {
+      std::string text(RepresentationName(r));
+      SpecFields f;
+      f.representation = r;
+      if (r == Representation::kEuler) {
+        text += ":ZYX";
+        f.euler_axes = {Axis::kZ, Axis::kY, Axis::kX};
+        f.euler_kind = EulerKind::kIntrinsic;
+      }
+      text += absl::StrCat(":", o.word);
+      switch (o.group) {
+        case OptionGroup::kUnit: f.unit = static_cast<AngleUnit>(o.value); break;
+        case OptionGroup::kQuaternionOrder:
+          f.quaternion_order = static_cast<QuaternionOrder>(o.value);
+          break;
+        case OptionGroup::kMatrixOrder: f.matrix_order = static_cast<MatrixOrder>(o.value); break;
+        case OptionGroup::kOrthonormalize: f.orthonormalize = true; break;
+        case OptionGroup::kPassive: f.passive = true; break;
+      }
+      SCOPED_TRACE(text);
+      const absl::StatusOr<Spec> parsed = ParseSpec(text);
+      const absl::StatusOr<Spec> built = BuildSpec(f);
+      ASSERT_EQ(parsed.ok(), built.ok()) << built.status();
+      EXPECT_EQ(parsed.ok(), OptionApplies(o, r));
+      if (!built.ok()) {
+        // The same reason, under the field's name.
+        EXPECT_THAT(std::string(built.status().message()),
+                    ::testing::StartsWith(absl::StrCat(InfoOf(o.group).field, ": option '",
+                                                       o.word, "' does not apply to ")));
+      }
+    }
+  }
+}
+
+TEST(BuildSpec, ErrorsNameTheField) {
+  struct Case {
+    SpecFields fields;
+    const char* message;
+  };
+  std::vector<Case> cases(8);
+  cases[0].message = "representation: not set; every spec names its representation (quat, ";
+  cases[1].fields.representation = Representation::kEuler;
+  cases[1].message = "euler_axes: euler needs a sequence";
+  cases[2].fields.representation = Representation::kEuler;
+  cases[2].fields.euler_axes = {Axis::kZ, Axis::kY, Axis::kX};
+  cases[2].message = "euler_kind: not set, but euler_axes is";
+  cases[3].fields.representation = Representation::kYpr;
+  cases[3].fields.euler_axes = {Axis::kX, Axis::kY, Axis::kZ};
+  cases[3].fields.euler_kind = EulerKind::kIntrinsic;
+  cases[3].message = "euler_axes: option 'XYZ' does not apply to ypr, which is always intrinsic ZYX";
+  cases[4].fields.representation = Representation::kEuler;
+  cases[4].fields.euler_axes = {Axis::kZ, Axis::kZ, Axis::kX};
+  cases[4].fields.euler_kind = EulerKind::kExtrinsic;
+  cases[4].message = "euler_axes: euler sequence 'zzx'";
+  cases[5].fields.representation = Representation::kQuaternion;
+  cases[5].fields.preset = "ENU/FLU";
+  cases[5].message = "preset: 'ENU/FLU' is not a preset name but triads";
+  cases[6].fields.representation = Representation::kQuaternion;
+  cases[6].fields.triads = SpecFields::Triads{"ENU", "FLX"};
+  cases[6].message = "triads.body: body triad 'FLX'";
+  cases[7].fields.representation = Representation::kQuaternion;
+  cases[7].fields.preset = "ned";
+  cases[7].fields.triads = SpecFields::Triads{"ENU", "FLU"};
+  cases[7].message = "preset: set, and so are triads: give one frame";
+  for (const Case& c : cases) {
+    EXPECT_THAT(BuildSpec(c.fields), StatusIs(absl::StatusCode::kInvalidArgument, c.message));
+  }
+  SpecFields unknown;
+  unknown.representation = static_cast<Representation>(42);
+  EXPECT_THAT(BuildSpec(unknown), StatusIs(absl::StatusCode::kInvalidArgument,
+                                                "representation: 42 is not a known value"));
+}
 
 TEST(RepresentationName, RoundTripsEveryRepresentation) {
   const std::vector<std::string> names = {"quat",   "euler",     "ypr",    "rpy",

@@ -14,15 +14,14 @@ import pytest
 
 import orient
 from conftest import ORIENTD, Orientd, scrape
+from orient._proto import convert_pb2
 
-SAMPLE_ERROR_KINDS = (
-    "non_finite",
-    "quaternion_norm_too_small",
-    "matrix_not_orthonormal",
-    "matrix_reflection",
-    "matrix_degenerate",
-    "zero_axis",
-    "timestamp_out_of_order",
+# Every kind of the wire enum, as the metrics' `kind` label spells it (non_finite, …): read
+# from the enum itself, so a kind added later is checked too.
+SAMPLE_ERROR_KINDS = tuple(
+    name[len("SAMPLE_ERROR_CODE_"):].lower()
+    for name in convert_pb2.SampleErrorCode.keys()
+    if name != "SAMPLE_ERROR_CODE_UNSPECIFIED"
 )
 
 

@@ -42,6 +42,13 @@ target_link_libraries(server_lib_test PRIVATE
   orient_server_lib orient_server_testing GTest::gtest_main orient_warnings)
 gtest_discover_tests(server_lib_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS server)
 
+# The stream protocol without gRPC (orient/server/stream_session.h).
+add_executable(server_stream_session_test stream_session_test.cc)
+target_link_libraries(server_stream_session_test PRIVATE
+  orient_server_lib GTest::gtest GTest::gmock GTest::gtest_main orient_warnings)
+gtest_discover_tests(server_stream_session_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60
+                     LABELS server)
+
 # orient/server/limits.h, orient/server/listener_watch.h and the registry's limit, without a running server.
 add_executable(limits_lib_test limits_lib_test.cc)
 target_link_libraries(limits_lib_test PRIVATE orient_server_lib GTest::gtest_main orient_warnings)
