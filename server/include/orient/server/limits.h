@@ -3,7 +3,7 @@
 //
 //   ServerLimits limits;                       // the defaults below; flags in limits_flags.cc
 //   ORIENT_RETURN_IF_ERROR(ValidateLimits(limits));
-//   Log("%s", RaiseOpenFileLimit(limits.open_files));
+//   LogEvent("open_files").Add("result", RaiseOpenFileLimit(limits.open_files)).Log();
 //   ApplyLimits(limits, &builder);             // before BuildAndStart
 //
 // The per-request limits (batch size, message size) and the stream limits (count, idle time)

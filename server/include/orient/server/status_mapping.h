@@ -1,6 +1,6 @@
 // Status mapping: the one boundary where an absl::Status becomes a grpc::Status.
 //
-//   reactor->Finish(ToGrpcStatus(HandleConvert(*request, response)));
+//   reactor->Finish(ToGrpcStatus(ConvertCall(*request, options, &cache, response, &counts)));
 #ifndef ORIENT_SERVER_STATUS_MAPPING_H_
 #define ORIENT_SERVER_STATUS_MAPPING_H_
 
