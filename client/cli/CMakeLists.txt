@@ -9,10 +9,10 @@ add_library(orient_cli_lib
 add_library(Orient::cli ALIAS orient_cli_lib)
 target_include_directories(orient_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(orient_cli_lib
-  PUBLIC Orient::client absl::status absl::strings absl::span
+  PUBLIC Orient::client Orient::base absl::status absl::strings absl::span
   PRIVATE absl::str_format absl::synchronization absl::time orient_warnings)
 
 add_executable(orient_cli src/main.cc)
 set_target_properties(orient_cli PROPERTIES OUTPUT_NAME orient)
 target_link_libraries(orient_cli
-  PRIVATE Orient::cli absl::flags absl::flags_parse absl::flags_usage orient_warnings)
+  PRIVATE Orient::cli Orient::base absl::flags absl::flags_parse absl::flags_usage orient_warnings)

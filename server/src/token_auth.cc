@@ -5,8 +5,8 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_split.h"
-#include "orient/base/flag_file.h"
+#include "orient/base/status_macros.h"
+#include "orient/base/token_file.h"
 
 namespace orient::server {
 namespace {
@@ -15,8 +15,12 @@ constexpr absl::string_view kHowToSend =
     "send metadata 'authorization: Bearer TOKEN' (orient --token_file=FILE; Python "
     "orient.Client(token=...))";
 
-// A token travels as an HTTP/2 header value after "Bearer ": printable ASCII, no spaces.
-bool IsTokenChar(char c) { return c > 0x20 && c < 0x7f; }
+// The server needs at least one token to accept (token_file.h reads the lines).
+absl::Status HasAToken(const std::vector<std::string>& tokens, absl::string_view source) {
+  if (!tokens.empty()) return absl::OkStatus();
+  return absl::InvalidArgumentError(absl::StrCat(
+      source, ": no token (one token per line; blank lines and '#' comments are ignored)"));
+}
 
 }  // namespace
 
@@ -32,33 +36,17 @@ bool ConstantTimeEquals(absl::string_view secret, absl::string_view given) {
 }
 
 absl::StatusOr<TokenAuth> TokenAuth::Parse(absl::string_view text, absl::string_view source) {
-  std::vector<std::string> tokens;
-  int line_number = 0;
-  for (absl::string_view line : absl::StrSplit(text, '\n')) {
-    ++line_number;
-    line = absl::StripAsciiWhitespace(line);
-    if (line.empty() || absl::StartsWith(line, "#")) continue;
-    for (char c : line) {
-      if (!IsTokenChar(c)) {
-        // The line is a secret: say where and why, never what.
-        return absl::InvalidArgumentError(absl::StrCat(
-            source, ": line ", line_number,
-            ": a token must be printable ASCII without spaces (one token per line)"));
-      }
-    }
-    tokens.emplace_back(line);
-  }
-  if (tokens.empty()) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        source, ": no token (one token per line; blank lines and '#' comments are ignored)"));
-  }
-  return TokenAuth(std::move(tokens));
+  absl::StatusOr<std::vector<std::string>> tokens = ParseTokenLines(text, source);
+  if (!tokens.ok()) return tokens.status();
+  ORIENT_RETURN_IF_ERROR(HasAToken(*tokens, source));
+  return TokenAuth(*std::move(tokens));
 }
 
 absl::StatusOr<TokenAuth> TokenAuth::FromFile(const std::string& path) {
-  absl::StatusOr<std::string> text = ReadFlagFile("auth_token_file", path);
-  if (!text.ok()) return text.status();
-  return Parse(*text, absl::StrCat("--auth_token_file=", path));
+  absl::StatusOr<std::vector<std::string>> tokens = ReadTokenLines("auth_token_file", path);
+  if (!tokens.ok()) return tokens.status();
+  ORIENT_RETURN_IF_ERROR(HasAToken(*tokens, absl::StrCat("--auth_token_file=", path)));
+  return TokenAuth(*std::move(tokens));
 }
 
 bool TokenAuth::Accepts(absl::string_view token) const {

@@ -692,14 +692,116 @@ TEST_F(CliTest, GapsAndOutOfOrderTimesAreReported) {
 }
 
 TEST_F(CliTest, StreamFlagsNeedATimeColumn) {
-  ProcessResult r = Convert("quat", "quat", "1,0,0,0\n", {"--resample_hz=10"});
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("need --time_column"));
-  r = Convert("quat", "quat", "1,0,0,0\n", {"--time_column", "--time_unit=min"});
+  // Any value given, even one the server would refuse: the layout rule comes first.
+  for (const char* flag : {"--resample_hz=10", "--resample_hz=-1", "--max_gap=0.5",
+                           "--max_gap=-1", "--time_unit=ms"}) {
+    ProcessResult r = Convert("quat", "quat", "1,0,0,0\n", {flag});
+    EXPECT_EQ(r.exit_code, 2) << flag;
+    EXPECT_THAT(r.err, HasSubstr("--resample_hz, --max_gap and --time_unit need --time_column"))
+        << flag;
+  }
+  ProcessResult r = Convert("quat", "quat", "1,0,0,0\n", {"--time_column", "--time_unit=min"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("--time_unit='min' is not one of s, ms, us, ns"));
-  r = Convert("quat", "quat", "1,0,0,0\n", {"--time_column", "--resample_hz=-1"});
-  EXPECT_EQ(r.exit_code, 2);
+}
+
+TEST_F(CliTest, StreamOptionRangesAreTheServersToJudge) {
+  // The CLI sends the values as given; the server's INVALID_ARGUMENT names the field and the
+  // value (its wording is the server's, tested there).
+  const std::vector<std::vector<std::string>> cases = {
+      {"--resample_hz=-1", "resample_hz", "-1"},
+      {"--resample_hz=nan", "resample_hz", "nan"},
+      {"--resample_hz=2e9", "resample_hz", "2e+09"},
+      {"--max_gap=-0.5", "max_gap_ns", "-500000000"},  // seconds sent as ns
+  };
+  for (const std::vector<std::string>& c : cases) {
+    ProcessResult r = Convert("quat", "quat", "0,1,0,0,0\n", {"--time_column", c[0]});
+    EXPECT_EQ(r.exit_code, 2) << c[0] << "\n" << r.err;
+    EXPECT_THAT(r.err, HasSubstr("orient convert: INVALID_ARGUMENT: ")) << c[0];
+    EXPECT_THAT(r.err, HasSubstr("options")) << c[0];
+    EXPECT_THAT(r.err, HasSubstr(c[1])) << c[0];
+    EXPECT_THAT(r.err, HasSubstr(c[2])) << c[0];
+    EXPECT_EQ(r.out, "") << c[0];
+  }
+  // The limits themselves are fine.
+  ProcessResult r = Convert("quat", "quat", "0,1,0,0,0\n",
+                            {"--time_column", "--resample_hz=1e9", "--max_gap=9e9"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "0,1,0,0,0\n");
+}
+
+TEST_F(CliTest, MaxGapWithoutAnInt64NanosecondValueIsAUsageError) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--max_gap=nan", "--max_gap: nan is not a number of seconds"},
+      {"--max_gap=1e10", "--max_gap: 1e+10 s is outside the int64 nanosecond range"},
+      {"--max_gap=-inf", "--max_gap: -inf s is outside the int64 nanosecond range"},
+      // It would round to 0 ns, which means no limit at all.
+      {"--max_gap=1e-10", "--max_gap: 1e-10 s is less than 1 ns (0 means no limit)"},
+  };
+  for (const auto& [flag, message] : cases) {
+    ProcessResult r = Convert("quat", "quat", "0,1,0,0,0\n", {"--time_column", flag});
+    EXPECT_EQ(r.exit_code, 2) << flag << "\n" << r.err;
+    EXPECT_THAT(r.err, HasSubstr("orient convert: " + message)) << flag;
+    EXPECT_EQ(r.out, "") << flag;
+  }
+}
+
+TEST_F(CliTest, ManyGapsAreNotedTenAtATimeAndCounted) {
+  // 15 rows 10 ms apart in one batch, gaps over 5 ms: 14 gaps in one response.
+  std::string in;
+  for (int i = 0; i < 15; ++i) absl::StrAppend(&in, i * 10, ",1,0,0,0\n");
+  ProcessResult r =
+      Convert("quat", "quat", in, {"--time_column", "--time_unit=ms", "--max_gap=0.005"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  int noted = 0;
+  for (absl::string_view line : absl::StrSplit(r.err, '\n')) {
+    if (absl::StartsWith(line, "orient convert: note: gap of 0.01 s from time ")) ++noted;
+  }
+  EXPECT_EQ(noted, 10) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("note: gap of 0.01 s from time 0 to 10\n"));
+  EXPECT_THAT(r.err, HasSubstr("note: 4 more gaps\n"));
+  EXPECT_THAT(r.err, HasSubstr(" gaps=14 "));
+}
+
+TEST_F(CliTest, ResamplingStoppedAtABadRowWritesTheGridRowsBeforeIt) {
+  // Rows every 10 ms, yaw = t/10 ms in degrees; the row at 500 ms (line 51) is bad. At 20 Hz
+  // the grid rows 0 to 450 ms precede it; 500 ms would need the row after it.
+  std::string in;
+  for (int i = 0; i < 100; ++i) {
+    absl::StrAppend(&in, i * 10, ",", i == 50 ? std::string("nan") : absl::StrCat(i), ",0,0\n");
+  }
+  ProcessResult r = Convert("ypr:deg", "ypr:deg", in,
+                            {"--time_column", "--time_unit=ms", "--resample_hz=20",
+                             "--batch_size=7"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("<stdin>:51: value 0 (yaw) is nan"));
+  EXPECT_THAT(r.err, HasSubstr("stopped at the bad row on line 51 after writing 10 rows"));
+  std::vector<std::string> lines = absl::StrSplit(r.out, '\n', absl::SkipEmpty());
+  ASSERT_EQ(lines.size(), 10u) << r.out;
+  for (size_t i = 0; i < lines.size(); ++i) {
+    EXPECT_TRUE(absl::StartsWith(lines[i], absl::StrCat(i * 50, ","))) << lines[i];
+  }
+}
+
+TEST_F(CliTest, GimbalNotesListTheFirstTenLines) {
+  std::string in;
+  for (int i = 0; i < 12; ++i) in += "10,90,5\n";
+  ProcessResult r = Convert("ypr:deg", "ypr:deg", in);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("note: 12 rows were gimbal-locked (third angle set to 0, the "
+                               "rotation kept in the first): lines 1, 2, 3, 4, 5, 6, 7, 8, 9, "
+                               "10, …\n"));
+  r = Convert("ypr:deg", "ypr:deg", "10,90,5\n0,0,0\n1,-90,0\n", {"--continuous"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("note: 2 rows were gimbal-locked (third angle held, the rotation "
+                               "kept in the first): lines 1, 3\n"));
+}
+
+TEST_F(CliTest, OutputThatCannotBeWrittenFails) {
+  ProcessResult r = Cli({"convert", "--from=quat", "--to=quat", "--output=/dev/full"},
+                        "1,0,0,0\n2,0,0,0\n");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_THAT(r.err, HasSubstr("orient convert: writing the output failed after 2 rows"));
 }
 
 }  // namespace

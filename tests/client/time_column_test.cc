@@ -1,5 +1,6 @@
 #include "orient/cli/time_column.h"
 
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -60,6 +61,26 @@ TEST(FormatTime, RoundTripsTheShortestDecimal) {
   EXPECT_EQ(FormatTime(-500000, TimeUnit::kMilliseconds), "-0.5");
   EXPECT_EQ(FormatTime(std::numeric_limits<int64_t>::min(), TimeUnit::kSeconds),
             "-9223372036.854775808");
+}
+
+TEST(SecondsToNanoseconds, RoundsToTheNearestNanosecond) {
+  EXPECT_EQ(*SecondsToNanoseconds(0.5), 500000000);
+  EXPECT_EQ(*SecondsToNanoseconds(0), 0);
+  EXPECT_EQ(*SecondsToNanoseconds(-0.1), -100000000);
+  EXPECT_EQ(*SecondsToNanoseconds(1.4e-9), 1);
+  EXPECT_EQ(*SecondsToNanoseconds(4e-10), 0);
+  EXPECT_EQ(*SecondsToNanoseconds(9e9), 9000000000000000000);
+  EXPECT_EQ(*SecondsToNanoseconds(-9223372036.854775808), std::numeric_limits<int64_t>::min());
+}
+
+TEST(SecondsToNanoseconds, RefusesWhatInt64NanosecondsCannotHold) {
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_THAT(SecondsToNanoseconds(std::nan("")).status().message(), HasSubstr("not a number"));
+  for (double s : {9.3e9, -9.3e9, 9223372036.854775808, inf, -inf, 1e300}) {
+    absl::StatusOr<int64_t> ns = SecondsToNanoseconds(s);
+    EXPECT_EQ(ns.status().code(), absl::StatusCode::kInvalidArgument) << s;
+    EXPECT_THAT(ns.status().message(), HasSubstr("outside the int64 nanosecond range")) << s;
+  }
 }
 
 TEST(ParseTimeUnit, NamesTheBadWord) {

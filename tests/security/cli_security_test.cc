@@ -19,6 +19,7 @@ using client_testing::Orientd;
 using client_testing::ProcessResult;
 using client_testing::RunProcess;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 constexpr char kToken[] = "cli-token-0123456789";
 // quat@ned identity to ypr:deg@ros: facing north in NED is yaw 90 in ROS (README).
@@ -155,13 +156,23 @@ TEST_F(CliSecurityTest, BadClientFlagsAreUsageErrors) {
       {{"--token_file=" + missing}, "--token_file=" + missing},
       {{"--token_file=" + certs_.Write("two-tokens", "a\nb\n")}, "holds 2 tokens"},
       {{"--token_file=" + certs_.Write("no-token", "# none\n")}, "holds 0 tokens"},
+      // The server's rule for a token (orient/base/token_file.h), naming the line, not the token.
+      {{"--token_file=" + certs_.Write("spaced-token", "# ours\nbad token\n")},
+       "--token_file=" + certs_.Path("spaced-token") +
+           ": line 2: a token must be printable ASCII without spaces"},
       {{"--tls_server_name=localhost"}, "--tls_server_name needs TLS"},
+      {{"--tls_ca=" + certs_.dir()}, "--tls_ca=" + certs_.dir() + ": not a regular file"},
   };
   for (const auto& [flags, expected] : cases) {
     ProcessResult r = Orient("health", flags);
     EXPECT_EQ(r.exit_code, 2) << expected << "\n" << r.err;
     EXPECT_THAT(r.err, HasSubstr(expected));
+    EXPECT_THAT(r.err, Not(HasSubstr("bad token"))) << "the error shows a token";
   }
+  // A missing file says why it cannot be read, as orientd's flags do.
+  ProcessResult r = Orient("health", {"--token_file=" + missing});
+  EXPECT_THAT(r.err, HasSubstr("NOT_FOUND: --token_file=" + missing +
+                               ": cannot read: No such file or directory"));
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <deque>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <thread>
@@ -20,11 +21,12 @@
 #include "absl/synchronization/mutex.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
-#include "orient/client/convert_stream.h"
+#include "orient/base/status_macros.h"
 #include "orient/cli/csv.h"
 #include "orient/cli/exit_codes.h"
-#include "orient/client/status.h"
 #include "orient/cli/time_column.h"
+#include "orient/client/convert_stream.h"
+#include "orient/client/status.h"
 
 namespace orient::cli {
 namespace {
@@ -195,6 +197,14 @@ class Feeder {
   int64_t number_read_ = 0;
 };
 
+constexpr absl::string_view kCmd = "orient convert";
+// Of the gimbal-locked rows, this many lines are listed; of the gaps, this many are noted.
+constexpr int kListedLines = 10;
+constexpr int kNotedGaps = 10;
+
+// A data line read ahead of the feeder: its text and its line number.
+using NumberedLine = std::pair<std::string, int64_t>;
+
 // "a, b, c" of at most `limit` numbers, then "…".
 std::string LineList(const std::vector<int64_t>& lines, int64_t total) {
   std::string s = absl::StrJoin(lines, ", ");
@@ -217,229 +227,362 @@ std::string SummaryLine(const v1::StreamSummary& s) {
                       " skipped_grid_points=", s.skipped_grid_points());
 }
 
-}  // namespace
+// ---------------------------------------------------------------------------------------
+// 1. The handshake.
+// ---------------------------------------------------------------------------------------
 
-int RunConvert(const client::OrientClient& client, const ConvertOptions& options, std::istream& in,
-               std::ostream& out, std::ostream& err) {
-  const std::string cmd = "orient convert";
-  std::unique_ptr<client::ConvertStream> stream = client.OpenStream();
-
-  // 1. The specs alone: the server checks them and says what a row holds.
+// Sends the first request, the specs and stream options without samples, and reads its
+// answer: a bad spec or option fails here with the server's message, and the answer's
+// ConversionInfo says what a row holds. Returns the stream's error, or kDataLoss if the
+// stream ended without an answer.
+absl::StatusOr<v1::ConvertStreamResponse> Handshake(client::ConvertStream* stream,
+                                                    const ConvertOptions& options) {
   v1::ConvertStreamRequest first;
   first.mutable_from()->set_text(options.from);
   first.mutable_to()->set_text(options.to);
   if (!options.source_id.empty()) first.set_source_id(options.source_id);
-  const bool resampling = options.resample_hz > 0;
-  const TimeUnit unit = options.time_unit.value_or(TimeUnit::kNanoseconds);
-  if (options.continuous || resampling || options.max_gap_s > 0) {
+  // Any option given goes out as given: the server, not the CLI, judges its range.
+  if (options.continuous || options.resample_hz != 0 || options.max_gap_ns != 0) {
     first.mutable_options()->set_continuous(options.continuous);
     first.mutable_options()->set_resample_hz(options.resample_hz);
-    first.mutable_options()->set_max_gap_ns(std::llround(options.max_gap_s * 1e9));
+    first.mutable_options()->set_max_gap_ns(options.max_gap_ns);
   }
   (void)stream->Send(std::move(first));  // a failure shows in Read
   v1::ConvertStreamResponse response;
-  absl::StatusOr<bool> got = stream->Read(&response);
-  if (!got.ok() || !*got) {
-    absl::Status s =
-        got.ok() ? absl::DataLossError("the stream ended before any response") : got.status();
-    err << cmd << ": " << client::StatusLine(s) << "\n";
-    return s.code() == absl::StatusCode::kInvalidArgument ? kExitUsage : kExitFailure;
-  }
-  const v1::ConversionInfo info = response.conversion();
+  ORIENT_ASSIGN_OR_RETURN(const bool got, stream->Read(&response));
+  if (!got) return absl::DataLossError("the stream ended before any response");
+  return response;
+}
+
+// The layout of an input row, from the server's ConversionInfo.
+RowFormat InputFormat(const v1::ConversionInfo& info, const ConvertOptions& options) {
   RowFormat format;
   format.width = static_cast<int>(info.input_width());
   format.time_column = options.time_column;
   format.names.assign(info.input_value_names().begin(), info.input_value_names().end());
-  const int m = static_cast<int>(info.output_width());
+  return format;
+}
 
-  // 2. The header, if there is one.
-  LineReader lines(&in);
-  CsvWriter writer(&out);
-  std::optional<std::pair<std::string, int64_t>> first_data;
-  {
-    std::string line;
-    int64_t number;
-    if (lines.Next(&line, &number)) {
-      const bool header = options.header == HeaderMode::kYes ||
-                          (options.header == HeaderMode::kAuto && LooksLikeHeader(line));
-      if (header) {
-        std::vector<std::string> fields;
-        const std::vector<absl::string_view> in_fields = SplitCsvLine(line);
-        if (options.time_column) {
-          fields.emplace_back(in_fields.empty() || in_fields[0].empty() ? "time" : in_fields[0]);
-        }
-        for (const std::string& name : info.output_value_names()) fields.push_back(name);
-        if (!options.time_column && absl::StartsWith(line, "#") && !fields.empty()) {
-          // Keep a "#" header commented out, for readers that skip such lines.
-          fields[0] = absl::StrCat("#", fields[0]);
-        }
-        writer.WriteHeader(fields);
-      } else {
-        first_data.emplace(std::move(line), number);
+// Reads the first line. A header gets the output's header (the time field's name, then the
+// server's output value names); a data line is returned, for the feeder to take first.
+std::optional<NumberedLine> TakeHeader(LineReader* lines, const ConvertOptions& options,
+                                       const v1::ConversionInfo& info, CsvWriter* csv) {
+  std::string line;
+  int64_t number;
+  if (!lines->Next(&line, &number)) return std::nullopt;
+  const bool header = options.header == HeaderMode::kYes ||
+                      (options.header == HeaderMode::kAuto && LooksLikeHeader(line));
+  if (!header) return NumberedLine(std::move(line), number);
+  std::vector<std::string> fields;
+  const std::vector<absl::string_view> in_fields = SplitCsvLine(line);
+  if (options.time_column) {
+    fields.emplace_back(in_fields.empty() || in_fields[0].empty() ? "time" : in_fields[0]);
+  }
+  for (const std::string& name : info.output_value_names()) fields.push_back(name);
+  if (!options.time_column && absl::StartsWith(line, "#") && !fields.empty()) {
+    // Keep a "#" header commented out, for readers that skip such lines.
+    fields[0] = absl::StrCat("#", fields[0]);
+  }
+  csv->WriteHeader(fields);
+  return std::nullopt;
+}
+
+// ---------------------------------------------------------------------------------------
+// 2. The response writer.
+// ---------------------------------------------------------------------------------------
+
+// The line "\rorient convert: N rows converted" on `err`, redrawn at most every 250 ms once
+// the command has run for a second.
+class ProgressLine {
+ public:
+  ProgressLine(bool enabled, std::ostream& err) : enabled_(enabled), err_(err) {}
+
+  // Ends the line, if shown, so that a message can follow on a line of its own.
+  void Break() {
+    if (shown_) err_ << "\n";
+    shown_ = false;
+  }
+
+  void Update(int64_t written) {
+    if (!enabled_) return;
+    const absl::Time now = absl::Now();
+    if (now - last_ <= absl::Milliseconds(250) || now - start_ <= absl::Seconds(1)) return;
+    last_ = now;
+    err_ << "\r" << kCmd << ": " << written << " rows converted" << std::flush;
+    shown_ = true;
+  }
+
+  // Redraws the line, if shown, with the final count, and ends it.
+  void Finish(int64_t written) {
+    if (shown_) err_ << "\r" << kCmd << ": " << written << " rows converted\n";
+    shown_ = false;
+  }
+
+ private:
+  const bool enabled_;
+  std::ostream& err_;
+  const absl::Time start_ = absl::Now();
+  absl::Time last_ = start_;
+  bool shown_ = false;
+};
+
+// What the responses written added up to, for the report.
+struct Tally {
+  int64_t written = 0;  // rows written: one per good input row, or the grid rows
+  int64_t bad = 0;      // bad rows reported
+  int64_t first_bad_line = 0;
+  int64_t gimbal = 0;                 // gimbal-locked rows written
+  std::vector<int64_t> gimbal_lines;  // the first kListedLines of them (not resampling)
+  int64_t gaps = 0;                   // gaps seen; the first kNotedGaps were noted
+  v1::StreamSummary summary;          // the stream's, as of the last response written
+};
+
+// Matches each response to the batch it answers, in order: reports the batch's bad rows,
+// writes its good rows (resampling: the grid rows it completed) and notes its gaps. After a
+// bad row with OnError::kFail it has stopped and writes nothing more. Reading thread only.
+class ResponseWriter {
+ public:
+  ResponseWriter(const ConvertOptions& options, const v1::ConvertStreamResponse& handshake,
+                 CsvWriter* csv, std::ostream& err)
+      : options_(options),
+        width_(static_cast<int>(handshake.conversion().output_width())),
+        csv_(csv),
+        err_(err),
+        progress_(options.progress == Progress::kAlways ||
+                      (options.progress == Progress::kAuto && options.err_is_terminal),
+                  err) {
+    tally_.summary = handshake.summary();
+  }
+
+  // Writes what `response` says about `batch`. Error (kDataLoss) if it holds fewer samples
+  // than the batch sent.
+  absl::Status Take(const v1::ConvertStreamResponse& response, const Batch& batch) {
+    tally_.summary = response.summary();
+    NoteGaps(response);
+    ORIENT_RETURN_IF_ERROR(WriteRows(response.result(), batch));
+    if (resampling_) WriteGridRows(response.result());
+    progress_.Update(tally_.written);
+    return absl::OkStatus();
+  }
+
+  bool stopped() const { return stopped_; }
+
+  // Flushes the output and ends the progress line; returns false if writing failed.
+  bool Finish() {
+    csv_->Flush();
+    progress_.Finish(tally_.written);
+    return csv_->ok();
+  }
+
+  const Tally& tally() const { return tally_; }
+
+ private:
+  void NoteGaps(const v1::ConvertStreamResponse& response) {
+    for (const v1::StreamGap& g : response.gaps()) {
+      if (tally_.gaps++ >= kNotedGaps) continue;  // counted for "N more gaps", not noted
+      progress_.Break();
+      err_ << kCmd << ": note: gap of " << FormatTime(g.to_ns() - g.from_ns(), TimeUnit::kSeconds)
+           << " s from time " << FormatTime(g.from_ns(), unit_) << " to "
+           << FormatTime(g.to_ns(), unit_);
+      if (g.skipped_grid_points() > 0) {
+        err_ << " (" << g.skipped_grid_points() << " grid points not output)";
       }
+      err_ << "\n";
     }
   }
 
-  // 3. Rows out on the feeder thread, answers in here. The input must not be tied to an
-  // output (std::cin is tied to std::cout): each read would flush that output from the feeder
-  // thread while this one writes to it.
-  std::ostream* const tied = in.tie(nullptr);
-  BatchQueue queue(options.max_in_flight);
-  Feeder feeder(options, format, &lines, stream.get(), &queue);
-  std::thread feeder_thread([&feeder, &first_data] { feeder.Run(std::move(first_data)); });
-
-  const bool show_progress = options.progress == Progress::kAlways ||
-                             (options.progress == Progress::kAuto && options.err_is_terminal);
-  const absl::Time start = absl::Now();
-  absl::Time last_progress = start;
-  bool progress_shown = false;
-
-  int64_t written = 0, bad = 0, gimbal = 0;
-  int64_t first_bad_line = 0;
-  std::vector<int64_t> gimbal_lines;
-  constexpr int kListedLines = 10;
-  auto report = [&](int64_t line, absl::string_view what) {
-    if (progress_shown) err << "\n";
-    progress_shown = false;
-    err << options.input_name << ":" << line << ": " << what << "\n";
-    ++bad;
-    if (first_bad_line == 0) first_bad_line = line;
-  };
-
-  absl::Status status;
-  std::vector<int> error_of;
-  v1::StreamSummary summary = response.summary();
-  int64_t gaps_noted = 0;
-  int64_t last_good_ns = std::numeric_limits<int64_t>::min();  // resampling: the last good row
-  bool stopped_at_bad = false;
-  constexpr int kNotedGaps = 10;
-  while (true) {
-    absl::StatusOr<bool> next = stream->Read(&response);
-    if (!next.ok()) {
-      status = next.status();
-      break;
-    }
-    if (!*next) break;
-    std::optional<Batch> batch = queue.Pop();
-    if (!batch) {
-      status = absl::InternalError("a response arrived for a batch that was never recorded");
-      stream->Cancel();
-      break;
-    }
-    if (queue.stopped()) continue;  // stopped at a bad row: drain the rest unwritten
-    const v1::BatchResult& result = response.result();
-    summary = response.summary();
-    for (const v1::StreamGap& g : response.gaps()) {
-      if (gaps_noted++ >= kNotedGaps) break;
-      if (progress_shown) err << "\n";
-      progress_shown = false;
-      err << cmd << ": note: gap of " << FormatTime(g.to_ns() - g.from_ns(), TimeUnit::kSeconds)
-          << " s from time " << FormatTime(g.from_ns(), unit) << " to "
-          << FormatTime(g.to_ns(), unit);
-      if (g.skipped_grid_points() > 0) {
-        err << " (" << g.skipped_grid_points() << " grid points not output)";
-      }
-      err << "\n";
-    }
-    error_of.assign(result.sample_count(), -1);
-    for (int e = 0; e < result.errors_size(); ++e) error_of[result.errors(e).index()] = e;
+  // The batch's rows in input order, each rejected here, rejected by the server, or good;
+  // the good ones are the response's samples, in the same order.
+  absl::Status WriteRows(const v1::BatchResult& result, const Batch& batch) {
+    error_of_.assign(result.sample_count(), -1);
+    for (int e = 0; e < result.errors_size(); ++e) error_of_[result.errors(e).index()] = e;
     const bool has_flags = result.gimbal_lock_size() > 0;
     int sample = 0;
-    for (const Row& row : batch->rows) {
+    for (const Row& row : batch.rows) {
       if (!row.error.empty()) {
-        report(row.line, row.error);
+        ReportBad(row.line, row.error);
       } else {
         const int i = sample++;
         if (i >= static_cast<int>(result.sample_count())) {
-          status = absl::DataLossError("a response holds fewer samples than its batch");
-          break;
+          return absl::DataLossError("a response holds fewer samples than its batch");
         }
-        if (error_of[i] >= 0) {
-          report(row.line, result.errors(error_of[i]).message());
-        } else if (resampling) {
-          last_good_ns = row.time_ns;
-          continue;  // the grid rows are written below
+        if (error_of_[i] >= 0) {
+          ReportBad(row.line, result.errors(error_of_[i]).message());
+        } else if (resampling_) {
+          last_good_ns_ = row.time_ns;
+          continue;  // its grid rows are written by WriteGridRows
         } else {
-          if (has_flags && result.gimbal_lock(i)) {
-            ++gimbal;
-            if (gimbal_lines.size() < kListedLines) gimbal_lines.push_back(row.line);
-          }
-          writer.WriteRow(row.time, options.time_column,
-                          absl::MakeConstSpan(result.values().data() + i * m, m));
-          ++written;
+          if (has_flags && result.gimbal_lock(i)) CountGimbal(row.line);
+          WriteValues(row.time, result, i);
           continue;
         }
       }
-      if (options.on_error == OnError::kFail) {
-        queue.Stop();
-        stopped_at_bad = true;
+      if (options_.on_error == OnError::kFail) {
+        stopped_ = true;
         break;
       }
     }
-    if (!status.ok()) {
-      stream->Cancel();
-      break;
-    }
-    if (resampling) {
-      // The grid rows this batch completed, each led by its grid time in the input's unit.
-      // After a stop at a bad row the rows before it are still complete: they precede it.
-      const int outputs = static_cast<int>(result.output_count());
-      const bool flags = result.gimbal_lock_size() == outputs && outputs > 0;
-      for (int j = 0; j < outputs; ++j) {
-        if (stopped_at_bad && result.timestamps_ns(j) > last_good_ns) break;
-        if (flags && result.gimbal_lock(j)) ++gimbal;
-        writer.WriteRow(options.time_column ? FormatTime(result.timestamps_ns(j), unit) : "",
-                        options.time_column,
-                        absl::MakeConstSpan(result.values().data() + j * m, m));
-        ++written;
-      }
-    }
-    if (show_progress && absl::Now() - last_progress > absl::Milliseconds(250) &&
-        absl::Now() - start > absl::Seconds(1)) {
-      last_progress = absl::Now();
-      err << "\r" << cmd << ": " << written << " rows converted" << std::flush;
-      progress_shown = true;
+    return absl::OkStatus();
+  }
+
+  // The grid rows this batch completed, each led by its grid time in the input's unit. After
+  // a stop at a bad row the rows before it are still complete: they precede it.
+  void WriteGridRows(const v1::BatchResult& result) {
+    const int outputs = static_cast<int>(result.output_count());
+    const bool flags = result.gimbal_lock_size() == outputs && outputs > 0;
+    for (int j = 0; j < outputs; ++j) {
+      if (stopped_ && result.timestamps_ns(j) > last_good_ns_) break;
+      if (flags && result.gimbal_lock(j)) ++tally_.gimbal;
+      WriteValues(options_.time_column ? FormatTime(result.timestamps_ns(j), unit_) : "",
+                  result, j);
     }
   }
+
+  void WriteValues(absl::string_view time, const v1::BatchResult& result, int output) {
+    csv_->WriteRow(time, options_.time_column,
+                   absl::MakeConstSpan(result.values().data() + output * width_, width_));
+    ++tally_.written;
+  }
+
+  void CountGimbal(int64_t line) {
+    ++tally_.gimbal;
+    if (tally_.gimbal_lines.size() < kListedLines) tally_.gimbal_lines.push_back(line);
+  }
+
+  void ReportBad(int64_t line, absl::string_view what) {
+    progress_.Break();
+    err_ << options_.input_name << ":" << line << ": " << what << "\n";
+    ++tally_.bad;
+    if (tally_.first_bad_line == 0) tally_.first_bad_line = line;
+  }
+
+  const ConvertOptions& options_;
+  const int width_;  // output values per row
+  const bool resampling_ = options_.resample_hz > 0;
+  const TimeUnit unit_ = options_.time_unit.value_or(TimeUnit::kNanoseconds);
+  CsvWriter* const csv_;
+  std::ostream& err_;
+  ProgressLine progress_;
+  Tally tally_;
+  std::vector<int> error_of_;  // per sample of a batch: its index in errors, or -1
+  int64_t last_good_ns_ = std::numeric_limits<int64_t>::min();  // resampling: of the last good row
+  bool stopped_ = false;
+};
+
+// How the exchange of rows and answers ended.
+struct Outcome {
+  absl::Status status;                      // the stream's error, if any
+  std::optional<int64_t> first_unanswered;  // with an error: the first line not answered
+  bool output_ok = true;                    // false if writing the output failed
+};
+
+// Reads every response and gives it, with the batch it answers, to `writer`, until the stream
+// ends. Returns the stream's error, or the writer's.
+absl::Status ReadResponses(client::ConvertStream* stream, BatchQueue* queue,
+                           ResponseWriter* writer) {
+  v1::ConvertStreamResponse response;
+  while (true) {
+    ORIENT_ASSIGN_OR_RETURN(const bool more, stream->Read(&response));
+    if (!more) return absl::OkStatus();
+    std::optional<Batch> batch = queue->Pop();
+    if (!batch) {
+      stream->Cancel();
+      return absl::InternalError("a response arrived for a batch that was never recorded");
+    }
+    if (writer->stopped()) continue;  // stopped at a bad row: drain the rest unwritten
+    absl::Status written = writer->Take(response, *batch);
+    if (writer->stopped()) queue->Stop();  // the feeder sends nothing more
+    if (!written.ok()) {
+      stream->Cancel();
+      return written;
+    }
+  }
+}
+
+// Rows out on a feeder thread, answers in on this one, until the stream ends.
+Outcome Exchange(client::ConvertStream* stream, const ConvertOptions& options,
+                 const RowFormat& format, std::istream& in, LineReader* lines,
+                 std::optional<NumberedLine> first_data, ResponseWriter* writer) {
+  // The input must not be tied to an output (std::cin is tied to std::cout): each read would
+  // flush that output from the feeder thread while this one writes to it.
+  std::ostream* const tied = in.tie(nullptr);
+  BatchQueue queue(options.max_in_flight);
+  Feeder feeder(options, format, lines, stream, &queue);
+  std::thread feeder_thread([&feeder, &first_data] { feeder.Run(std::move(first_data)); });
+  Outcome outcome;
+  outcome.status = ReadResponses(stream, &queue, writer);
   queue.Stop();
   feeder_thread.join();
   in.tie(tied);
-  writer.Flush();
-  if (progress_shown) err << "\r" << cmd << ": " << written << " rows converted\n";
+  if (!outcome.status.ok()) outcome.first_unanswered = queue.FirstUnansweredLine();
+  return outcome;
+}
 
-  if (!status.ok()) {
-    err << cmd << ": " << client::StatusLine(status) << "\n";
-    if (std::optional<int64_t> line = queue.FirstUnansweredLine()) {
-      err << cmd << ": rows from line " << *line << " on were not converted\n";
-    }
-    err << cmd << ": " << written << " rows written\n";
-    return kExitFailure;
-  }
-  if (!writer.ok()) {
-    err << cmd << ": writing the output failed after " << written << " rows\n";
-    return kExitFailure;
-  }
-  if (gimbal > 0 && !resampling) {
-    err << cmd << ": note: " << gimbal << " row" << (gimbal == 1 ? " was" : "s were")
+// ---------------------------------------------------------------------------------------
+// 3. The report.
+// ---------------------------------------------------------------------------------------
+
+// The notes before the summary: gimbal-locked rows (not resampling: the grid rows have no
+// input lines), and how many gaps were not noted one by one.
+void WriteNotes(const ConvertOptions& options, const Tally& t, std::ostream& err) {
+  if (t.gimbal > 0 && !(options.resample_hz > 0)) {
+    err << kCmd << ": note: " << t.gimbal << " row" << (t.gimbal == 1 ? " was" : "s were")
         << " gimbal-locked (" << (options.continuous ? "third angle held" : "third angle set to 0")
-        << ", the rotation kept in the first): line" << (gimbal == 1 ? " " : "s ")
-        << LineList(gimbal_lines, gimbal) << "\n";
+        << ", the rotation kept in the first): line" << (t.gimbal == 1 ? " " : "s ")
+        << LineList(t.gimbal_lines, t.gimbal) << "\n";
   }
-  if (gaps_noted > kNotedGaps) {
-    err << cmd << ": note: " << gaps_noted - kNotedGaps << " more gaps\n";
-  }
-  err << cmd << ": summary: " << SummaryLine(summary) << "\n";
-  if (bad > 0) {
-    if (options.on_error == OnError::kFail) {
-      err << cmd << ": stopped at the bad row on line " << first_bad_line << " after writing "
-          << written << " rows (--on_error=skip converts the others)\n";
-    } else {
-      err << cmd << ": skipped " << bad << " bad row" << (bad == 1 ? "" : "s") << ", wrote "
-          << written << "\n";
+  if (t.gaps > kNotedGaps) err << kCmd << ": note: " << t.gaps - kNotedGaps << " more gaps\n";
+}
+
+// Writes the end of stderr: a failure, or the notes, the stream's summary and what became of
+// bad rows. Returns the exit code.
+int Report(const ConvertOptions& options, const Tally& t, const Outcome& outcome,
+           std::ostream& err) {
+  if (!outcome.status.ok()) {
+    err << kCmd << ": " << client::StatusLine(outcome.status) << "\n";
+    if (outcome.first_unanswered) {
+      err << kCmd << ": rows from line " << *outcome.first_unanswered << " on were not converted\n";
     }
-    return kExitBadRows;
+    err << kCmd << ": " << t.written << " rows written\n";
+    return kExitFailure;
   }
-  return kExitOk;
+  if (!outcome.output_ok) {
+    err << kCmd << ": writing the output failed after " << t.written << " rows\n";
+    return kExitFailure;
+  }
+  WriteNotes(options, t, err);
+  err << kCmd << ": summary: " << SummaryLine(t.summary) << "\n";
+  if (t.bad == 0) return kExitOk;
+  if (options.on_error == OnError::kFail) {
+    err << kCmd << ": stopped at the bad row on line " << t.first_bad_line << " after writing "
+        << t.written << " rows (--on_error=skip converts the others)\n";
+  } else {
+    err << kCmd << ": skipped " << t.bad << " bad row" << (t.bad == 1 ? "" : "s") << ", wrote "
+        << t.written << "\n";
+  }
+  return kExitBadRows;
+}
+
+}  // namespace
+
+int RunConvert(const client::OrientClient& client, const ConvertOptions& options, std::istream& in,
+               std::ostream& out, std::ostream& err) {
+  std::unique_ptr<client::ConvertStream> stream = client.OpenStream();
+  absl::StatusOr<v1::ConvertStreamResponse> handshake = Handshake(stream.get(), options);
+  if (!handshake.ok()) {
+    err << kCmd << ": " << client::StatusLine(handshake.status()) << "\n";
+    return handshake.status().code() == absl::StatusCode::kInvalidArgument ? kExitUsage
+                                                                           : kExitFailure;
+  }
+  LineReader lines(&in);
+  CsvWriter csv(&out);
+  std::optional<NumberedLine> first_data =
+      TakeHeader(&lines, options, handshake->conversion(), &csv);
+  ResponseWriter writer(options, *handshake, &csv, err);
+  Outcome outcome = Exchange(stream.get(), options, InputFormat(handshake->conversion(), options),
+                             in, &lines, std::move(first_data), &writer);
+  outcome.output_ok = writer.Finish();
+  return Report(options, writer.tally(), outcome, err);
 }
 
 }  // namespace orient::cli

@@ -34,45 +34,35 @@ void AppendWrapped(std::string* out, absl::string_view text, int indent, int wid
 
 constexpr int kWidth = 100;
 
-}  // namespace
-
-std::string FormatDescribe(const v1::DescribeResponse& d) {
-  std::string s;
-  absl::StrAppend(&s, "orientd ", d.server_version(), " (API ", d.api_version(), ")\n");
-
-  if (!d.spec_syntax().empty()) {
-    absl::StrAppend(&s, "\nSpecs\n");
-    for (absl::string_view line : absl::StrSplit(d.spec_syntax(), '\n')) {
-      AppendWrapped(&s, line, 2, kWidth);
-    }
-  }
-
-  absl::StrAppend(&s, "\nRepresentations (values in order)\n");
+void AppendRepresentations(const v1::DescribeResponse& d, std::string* s) {
+  absl::StrAppend(s, "\nRepresentations (values in order)\n");
   size_t names_width = 0;
   for (const v1::RepresentationInfo& r : d.representations()) {
     names_width = std::max(names_width, absl::StrJoin(r.value_names(), " ").size());
   }
   for (const v1::RepresentationInfo& r : d.representations()) {
     absl::StrAppend(
-        &s,
+        s,
         absl::StrFormat("  %-10s %-*s  options: %s\n", r.name(), static_cast<int>(names_width),
                         absl::StrJoin(r.value_names(), " "),
                         r.options().empty() ? std::string("-") : absl::StrJoin(r.options(), " ")));
-    if (!r.description().empty()) AppendWrapped(&s, r.description(), 13, kWidth);
+    if (!r.description().empty()) AppendWrapped(s, r.description(), 13, kWidth);
   }
+}
 
-  if (!d.sequences().empty()) {
-    absl::StrAppend(&s,
-                    "\nEuler sequences (euler:SEQ; UPPERCASE intrinsic, lowercase extrinsic)\n");
-    for (const v1::EulerSequenceInfo& q : d.sequences()) {
-      absl::StrAppend(&s, absl::StrFormat("  %-4s %-11s %-26s middle angle in %s\n", q.text(),
-                                          q.proper() ? "proper" : "Tait-Bryan", q.formula(),
-                                          q.middle_angle_range()));
-    }
+void AppendSequences(const v1::DescribeResponse& d, std::string* s) {
+  if (d.sequences().empty()) return;
+  absl::StrAppend(s, "\nEuler sequences (euler:SEQ; UPPERCASE intrinsic, lowercase extrinsic)\n");
+  for (const v1::EulerSequenceInfo& q : d.sequences()) {
+    absl::StrAppend(s, absl::StrFormat("  %-4s %-11s %-26s middle angle in %s\n", q.text(),
+                                       q.proper() ? "proper" : "Tait-Bryan", q.formula(),
+                                       q.middle_angle_range()));
   }
+}
 
+void AppendOptionsAndUnits(const v1::DescribeResponse& d, std::string* s) {
   if (!d.options().empty()) {
-    absl::StrAppend(&s, "\nOptions\n");
+    absl::StrAppend(s, "\nOptions\n");
     for (const v1::OptionInfo& o : d.options()) {
       std::string head =
           absl::StrFormat("  %-15s on %s", o.name(), absl::StrJoin(o.applies_to(), ", "));
@@ -80,41 +70,44 @@ std::string FormatDescribe(const v1::DescribeResponse& d) {
       if (!o.conflicts_with().empty()) {
         absl::StrAppend(&head, "; excludes ", absl::StrJoin(o.conflicts_with(), ", "));
       }
-      absl::StrAppend(&s, head, "\n");
-      if (!o.description().empty()) AppendWrapped(&s, o.description(), 18, kWidth);
+      absl::StrAppend(s, head, "\n");
+      if (!o.description().empty()) AppendWrapped(s, o.description(), 18, kWidth);
     }
   }
-
   if (!d.units().empty()) {
     std::vector<std::string> units;
     for (const v1::UnitInfo& u : d.units()) {
       units.push_back(u.is_default() ? absl::StrCat(u.name(), " (default)") : u.name());
     }
-    absl::StrAppend(&s, "\nAngle units: ", absl::StrJoin(units, ", "), "\n");
+    absl::StrAppend(s, "\nAngle units: ", absl::StrJoin(units, ", "), "\n");
   }
+}
 
+void AppendFrames(const v1::DescribeResponse& d, std::string* s) {
   if (!d.frame_letters().empty()) {
     std::vector<std::string> both, world;
     for (const v1::FrameLetterInfo& l : d.frame_letters()) {
       (l.world_only() ? world : both).push_back(absl::StrCat(l.letter(), " ", l.meaning()));
     }
-    absl::StrAppend(&s, "\nFrames (@WORLD/BODY: what +x +y +z point at, or @PRESET)\n");
-    absl::StrAppend(&s, "  letters: ", absl::StrJoin(both, ", "), "\n");
+    absl::StrAppend(s, "\nFrames (@WORLD/BODY: what +x +y +z point at, or @PRESET)\n");
+    absl::StrAppend(s, "  letters: ", absl::StrJoin(both, ", "), "\n");
     if (!world.empty()) {
-      absl::StrAppend(&s, "  world triads only: ", absl::StrJoin(world, ", "), "\n");
+      absl::StrAppend(s, "  world triads only: ", absl::StrJoin(world, ", "), "\n");
     }
   }
   if (!d.presets().empty()) {
-    absl::StrAppend(&s, "\nFrame presets\n");
+    absl::StrAppend(s, "\nFrame presets\n");
     for (const v1::PresetInfo& p : d.presets()) {
-      absl::StrAppend(&s, absl::StrFormat("  @%-12s world %-4s body %-4s %s\n", p.name(), p.world(),
-                                          p.body(), p.used_by()));
+      absl::StrAppend(s, absl::StrFormat("  @%-12s world %-4s body %-4s %s\n", p.name(), p.world(),
+                                         p.body(), p.used_by()));
     }
   }
+}
 
+void AppendLimits(const v1::DescribeResponse& d, std::string* s) {
   if (d.has_limits()) {
     const v1::Limits& l = d.limits();
-    absl::StrAppend(&s, "\nLimits: at most ", l.max_batch_samples(),
+    absl::StrAppend(s, "\nLimits: at most ", l.max_batch_samples(),
                     " samples per batch, messages up to ", l.max_message_bytes(), " bytes; ",
                     l.max_streams() > 0 ? absl::StrCat("at most ", l.max_streams(), " streams")
                                         : std::string("no stream limit"),
@@ -129,11 +122,29 @@ std::string FormatDescribe(const v1::DescribeResponse& d) {
   if (d.has_tolerances()) {
     const v1::Tolerances& t = d.tolerances();
     absl::StrAppend(
-        &s, absl::StrFormat("Tolerances: quaternion norm >= %g; matrix orthonormal within %g; "
-                            "gimbal lock within %g rad\n",
-                            t.min_quaternion_norm(), t.orthonormal_tolerance(),
-                            t.gimbal_lock_tolerance_rad()));
+        s, absl::StrFormat("Tolerances: quaternion norm >= %g; matrix orthonormal within %g; "
+                           "gimbal lock within %g rad\n",
+                           t.min_quaternion_norm(), t.orthonormal_tolerance(),
+                           t.gimbal_lock_tolerance_rad()));
   }
+}
+
+}  // namespace
+
+std::string FormatDescribe(const v1::DescribeResponse& d) {
+  std::string s;
+  absl::StrAppend(&s, "orientd ", d.server_version(), " (API ", d.api_version(), ")\n");
+  if (!d.spec_syntax().empty()) {
+    absl::StrAppend(&s, "\nSpecs\n");
+    for (absl::string_view line : absl::StrSplit(d.spec_syntax(), '\n')) {
+      AppendWrapped(&s, line, 2, kWidth);
+    }
+  }
+  AppendRepresentations(d, &s);
+  AppendSequences(d, &s);
+  AppendOptionsAndUnits(d, &s);
+  AppendFrames(d, &s);
+  AppendLimits(d, &s);
   return s;
 }
 

@@ -9,9 +9,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <fstream>
 #include <iostream>
-#include <iterator>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -20,19 +21,21 @@
 #include "absl/flags/parse.h"
 #include "absl/flags/reflection.h"
 #include "absl/flags/usage.h"
-#include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
 #include "absl/time/time.h"
+#include "orient/base/flag_file.h"
+#include "orient/base/status_macros.h"
+#include "orient/base/token_file.h"
 #include "orient/cli/convert_command.h"
 #include "orient/cli/exit_codes.h"
 #include "orient/cli/info_commands.h"
+#include "orient/cli/time_column.h"
 #include "orient/client/orient_client.h"
 #include "orient/client/status.h"
-#include "orient/cli/time_column.h"
 
 ABSL_FLAG(std::string, server, "127.0.0.1:50051",
           "orientd's address, HOST:PORT, or any gRPC target: dns:///HOST:PORT (every address "
@@ -221,36 +224,16 @@ bool CheckFlagsApply(const Subcommand& c, int argc, char** argv) {
   return true;
 }
 
-// The whole of the file named by --`flag`; errors name the flag.
-absl::StatusOr<std::string> ReadFlagFile(absl::string_view flag, const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string data;
-  if (in) data.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  if (!in && !in.eof()) {
-    return absl::InvalidArgumentError(absl::StrCat("--", flag, "=", path, ": cannot read"));
-  }
-  if (data.empty()) {
-    return absl::InvalidArgumentError(absl::StrCat("--", flag, "=", path, ": the file is empty"));
-  }
-  return data;
-}
-
 // The one token in --token_file: its only line that is neither blank nor a '#' comment.
 absl::StatusOr<std::string> ReadToken(const std::string& path) {
-  absl::StatusOr<std::string> text = ReadFlagFile("token_file", path);
-  if (!text.ok()) return text.status();
-  std::vector<std::string> tokens;
-  for (absl::string_view line : absl::StrSplit(*text, '\n')) {
-    line = absl::StripAsciiWhitespace(line);
-    if (!line.empty() && line.front() != '#') tokens.emplace_back(line);
-  }
+  ORIENT_ASSIGN_OR_RETURN(std::vector<std::string> tokens, ReadTokenLines("token_file", path));
   if (tokens.size() != 1) {
     return absl::InvalidArgumentError(absl::StrCat(
         "--token_file=", path, ": holds ", tokens.size(),
         " tokens; the client sends exactly one (one line; blank lines and '#' comments are "
         "ignored)"));
   }
-  return tokens[0];
+  return std::move(tokens[0]);
 }
 
 absl::StatusOr<client::OrientClient> MakeClient() {
@@ -294,86 +277,104 @@ absl::StatusOr<client::OrientClient> MakeClient() {
   return client::OrientClient::Create(absl::GetFlag(FLAGS_server), options);
 }
 
-int Convert() {
+// A value of an enum flag: its name on the command line, and what it means.
+template <typename E>
+struct Choice {
+  absl::string_view name;
+  E value;
+};
+
+// The value of --`flag`=`text` among `choices`; otherwise an error naming them all.
+template <typename E, size_t N>
+absl::StatusOr<E> Choose(absl::string_view flag, const std::string& text,
+                         const Choice<E> (&choices)[N]) {
+  std::vector<absl::string_view> names;
+  for (const Choice<E>& c : choices) {
+    if (c.name == text) return c.value;
+    names.push_back(c.name);
+  }
+  return absl::InvalidArgumentError(
+      absl::StrCat("--", flag, "='", text, "' is not one of ", absl::StrJoin(names, ", ")));
+}
+
+constexpr Choice<HeaderMode> kHeaderModes[] = {
+    {"auto", HeaderMode::kAuto}, {"yes", HeaderMode::kYes}, {"no", HeaderMode::kNo}};
+constexpr Choice<OnError> kOnErrors[] = {{"fail", OnError::kFail}, {"skip", OnError::kSkip}};
+constexpr Choice<Progress> kProgressModes[] = {
+    {"auto", Progress::kAuto}, {"always", Progress::kAlways}, {"never", Progress::kNever}};
+
+// --time_unit: none if empty.
+absl::StatusOr<std::optional<TimeUnit>> TimeUnitFlag() {
+  const std::string text = absl::GetFlag(FLAGS_time_unit);
+  if (text.empty()) return std::nullopt;
+  absl::StatusOr<TimeUnit> unit = ParseTimeUnit(text);
+  if (!unit.ok()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--time_unit='", text, "' is not one of s, ms, us, ns"));
+  }
+  return *unit;
+}
+
+// --max_gap in integer ns, as StreamOptions carries it. Its range is the server's to judge;
+// here only what has no int64 ns value, or a limit that would round to 0 (no limit).
+absl::StatusOr<int64_t> MaxGapFlag() {
+  const double seconds = absl::GetFlag(FLAGS_max_gap);
+  absl::StatusOr<int64_t> ns = SecondsToNanoseconds(seconds);
+  if (!ns.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("--max_gap: ", ns.status().message()));
+  }
+  if (seconds > 0 && *ns == 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--max_gap: ", seconds, " s is less than 1 ns (0 means no limit)"));
+  }
+  return *ns;
+}
+
+// The flags of `orient convert` but for the files; an error is a usage error.
+absl::StatusOr<ConvertOptions> ConvertFlags() {
   ConvertOptions options;
   options.from = absl::GetFlag(FLAGS_from);
   options.to = absl::GetFlag(FLAGS_to);
   if (options.from.empty() || options.to.empty()) {
-    std::cerr << "orient convert: --from and --to are required, e.g. --from=quat@ned "
-                 "--to=rpy:deg@ros (see `orient convert --help`)\n";
-    return kExitUsage;
+    return absl::InvalidArgumentError(
+        "--from and --to are required, e.g. --from=quat@ned --to=rpy:deg@ros (see `orient "
+        "convert --help`)");
   }
   options.time_column = absl::GetFlag(FLAGS_time_column);
-  const std::string time_unit = absl::GetFlag(FLAGS_time_unit);
-  if (!time_unit.empty()) {
-    absl::StatusOr<TimeUnit> unit = ParseTimeUnit(time_unit);
-    if (!unit.ok()) {
-      std::cerr << "orient convert: --time_unit='" << time_unit << "' is not one of s, ms, us, ns\n";
-      return kExitUsage;
-    }
-    options.time_unit = *unit;
-  }
+  ORIENT_ASSIGN_OR_RETURN(options.time_unit, TimeUnitFlag());
   options.continuous = absl::GetFlag(FLAGS_continuous);
   options.resample_hz = absl::GetFlag(FLAGS_resample_hz);
-  options.max_gap_s = absl::GetFlag(FLAGS_max_gap);
-  if (!(options.resample_hz >= 0) || options.resample_hz > 1e9) {
-    std::cerr << "orient convert: --resample_hz=" << options.resample_hz
-              << " must be 0 (off) or a rate in (0, 1e9] Hz\n";
-    return kExitUsage;
-  }
-  if (!(options.max_gap_s >= 0) || options.max_gap_s > 9e9) {
-    std::cerr << "orient convert: --max_gap=" << options.max_gap_s
-              << " must be 0 (no limit) or a positive number of seconds\n";
-    return kExitUsage;
-  }
+  ORIENT_ASSIGN_OR_RETURN(options.max_gap_ns, MaxGapFlag());
+  // A CSV layout rule: the stream's times come from the time column.
   if (!options.time_column &&
-      (options.resample_hz > 0 || options.max_gap_s > 0 || options.time_unit.has_value())) {
-    std::cerr << "orient convert: --resample_hz, --max_gap and --time_unit need "
-                 "--time_column (the first field of each row is its time)\n";
-    return kExitUsage;
+      (options.resample_hz != 0 || options.max_gap_ns != 0 || options.time_unit.has_value())) {
+    return absl::InvalidArgumentError(
+        "--resample_hz, --max_gap and --time_unit need --time_column (the first field of each "
+        "row is its time)");
   }
-  const std::string header = absl::GetFlag(FLAGS_header);
-  if (header == "auto") {
-    options.header = HeaderMode::kAuto;
-  } else if (header == "yes") {
-    options.header = HeaderMode::kYes;
-  } else if (header == "no") {
-    options.header = HeaderMode::kNo;
-  } else {
-    std::cerr << "orient convert: --header='" << header << "' is not one of auto, yes, no\n";
-    return kExitUsage;
-  }
-  const std::string on_error = absl::GetFlag(FLAGS_on_error);
-  if (on_error == "fail") {
-    options.on_error = OnError::kFail;
-  } else if (on_error == "skip") {
-    options.on_error = OnError::kSkip;
-  } else {
-    std::cerr << "orient convert: --on_error='" << on_error << "' is not one of fail, skip\n";
-    return kExitUsage;
-  }
+  ORIENT_ASSIGN_OR_RETURN(options.header,
+                          Choose("header", absl::GetFlag(FLAGS_header), kHeaderModes));
+  ORIENT_ASSIGN_OR_RETURN(options.on_error,
+                          Choose("on_error", absl::GetFlag(FLAGS_on_error), kOnErrors));
   options.batch_size = absl::GetFlag(FLAGS_batch_size);
   if (options.batch_size < 1) {
-    std::cerr << "orient convert: --batch_size=" << options.batch_size << " must be at least 1\n";
-    return kExitUsage;
+    return absl::InvalidArgumentError(
+        absl::StrCat("--batch_size=", options.batch_size, " must be at least 1"));
   }
-  const std::string progress = absl::GetFlag(FLAGS_progress);
-  if (progress == "auto") {
-    options.progress = Progress::kAuto;
-  } else if (progress == "always") {
-    options.progress = Progress::kAlways;
-  } else if (progress == "never") {
-    options.progress = Progress::kNever;
-  } else {
-    std::cerr << "orient convert: --progress='" << progress
-              << "' is not one of auto, always, never\n";
-    return kExitUsage;
-  }
+  ORIENT_ASSIGN_OR_RETURN(options.progress,
+                          Choose("progress", absl::GetFlag(FLAGS_progress), kProgressModes));
   options.err_is_terminal = isatty(STDERR_FILENO) == 1;
   options.source_id = absl::GetFlag(FLAGS_source_id);
+  return options;
+}
 
+int Convert() {
+  absl::StatusOr<ConvertOptions> options = ConvertFlags();
+  if (!options.ok()) {
+    std::cerr << "orient convert: " << options.status().message() << "\n";
+    return kExitUsage;
+  }
   std::ifstream in_file;
-  std::istream* in = &std::cin;
   const std::string input = absl::GetFlag(FLAGS_input);
   if (input != "-") {
     in_file.open(input);
@@ -381,11 +382,9 @@ int Convert() {
       std::cerr << "orient convert: cannot open --input=" << input << "\n";
       return kExitUsage;
     }
-    in = &in_file;
-    options.input_name = input;
+    options->input_name = input;
   }
   std::ofstream out_file;
-  std::ostream* out = &std::cout;
   const std::string output = absl::GetFlag(FLAGS_output);
   if (output != "-") {
     out_file.open(output, std::ios::out | std::ios::trunc);
@@ -393,7 +392,6 @@ int Convert() {
       std::cerr << "orient convert: cannot open --output=" << output << "\n";
       return kExitUsage;
     }
-    out = &out_file;
   }
   absl::StatusOr<client::OrientClient> client = MakeClient();
   if (!client.ok()) {
@@ -401,7 +399,8 @@ int Convert() {
     return kExitUsage;
   }
   std::ios::sync_with_stdio(false);
-  return RunConvert(*client, options, *in, *out, std::cerr);
+  return RunConvert(*client, *options, input == "-" ? std::cin : in_file,
+                    output == "-" ? std::cout : out_file, std::cerr);
 }
 
 int Main(int argc, char** argv) {

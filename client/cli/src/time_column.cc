@@ -1,5 +1,6 @@
 #include "orient/cli/time_column.h"
 
+#include <cmath>
 #include <limits>
 
 #include "absl/strings/ascii.h"
@@ -118,6 +119,19 @@ std::string FormatTime(int64_t ns, TimeUnit unit) {
     absl::StrAppend(&out, ".", digits);
   }
   return out;
+}
+
+absl::StatusOr<int64_t> SecondsToNanoseconds(double seconds) {
+  if (std::isnan(seconds)) return absl::InvalidArgumentError("nan is not a number of seconds");
+  const double ns = seconds * 1e9;
+  // 2^63 is exact as a double, and every double below it is an integer below it or rounds to
+  // one: llround cannot overflow inside this range.
+  constexpr double kLimit = 9223372036854775808.0;
+  if (!(ns >= -kLimit && ns < kLimit)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(seconds, " s is outside the int64 nanosecond range (about 9.22e9 s)"));
+  }
+  return static_cast<int64_t>(std::llround(ns));
 }
 
 }  // namespace orient::cli

@@ -7,7 +7,8 @@
 // The token file holds one accepted token per line (several let clients move from an old token
 // to a new one without downtime); blank lines and lines starting with '#' are ignored, and
 // whitespace around a token is stripped. A token is printable ASCII without spaces (it travels
-// in an HTTP/2 header). The file is read once, at start.
+// in an HTTP/2 header). The file is read once, at start, by orient/base/token_file.h, the
+// reader the CLI's --token_file shares.
 //
 // Comparison is in constant time: the presented token is compared with every accepted token
 // in full, so neither the position of the first differing byte nor which token matched shows

@@ -3,9 +3,10 @@
 //   ConvertOptions options{.from = "quat@ned", .to = "rpy:deg@ros", .time_column = true};
 //   int code = RunConvert(client, options, std::cin, std::cout, std::cerr);
 //
-// How it runs: the first request carries only the two specs, so that a bad spec fails at once
-// with the server's message and the server's ConversionInfo gives the input width and the
-// output value names (the client never parses a spec itself). Then one thread reads rows and
+// How it runs: the first request carries only the two specs and the stream options, so that a
+// bad spec or option fails at once with the server's message and the server's ConversionInfo
+// gives the input width and the output value names (the client never parses a spec itself,
+// nor judges an option's range). Then one thread reads rows and
 // sends batches of up to `batch_size` samples, at most `max_in_flight` batches ahead, while
 // this thread reads the answers in order and writes each good row. Every batch is checked to
 // have come back, in order, by sequence number (ConvertStream).
@@ -21,6 +22,7 @@
 #ifndef ORIENT_CLIENT_CPP_CONVERT_COMMAND_H_
 #define ORIENT_CLIENT_CPP_CONVERT_COMMAND_H_
 
+#include <cstdint>
 #include <istream>
 #include <optional>
 #include <ostream>
@@ -39,7 +41,7 @@ struct ConvertOptions {
   std::string from;
   std::string to;
   // The first field of every row is a time. Copied through untouched, unless the time is
-  // needed as a stream timestamp (time_unit given, resample_hz or max_gap_s set): then it is
+  // needed as a stream timestamp (time_unit given, resample_hz or max_gap_ns set): then it is
   // parsed as an exact decimal in time_unit (default ns) and sent as the sample's timestamp;
   // without resampling it is still written back as it came, with resampling each output row
   // starts with its grid time in the same unit.
@@ -47,10 +49,12 @@ struct ConvertOptions {
   std::optional<TimeUnit> time_unit;
   // Stream options (orient.v1 StreamOptions): continuity of the outputs; resampling at this
   // rate in Hz onto the grid t_k = round(k·1e9/F) ns (the output rows are the grid rows);
-  // gaps longer than max_gap_s seconds reported and never resampled across (0: no limit).
+  // gaps longer than max_gap_ns reported and never resampled across (0: no limit). Sent as
+  // given: the server judges them, and a value it refuses fails the command with its message
+  // (INVALID_ARGUMENT, kExitUsage) before any row is read.
   bool continuous = false;
   double resample_hz = 0;
-  double max_gap_s = 0;
+  int64_t max_gap_ns = 0;
   // kAuto: the first line is a header if it starts with '#' or holds no number; kYes: it is;
   // kNo: every line is data. A header in gives a header out: the time field's name (if any),
   // then the output value names from the server.
@@ -70,7 +74,7 @@ struct ConvertOptions {
 // True if rows carry timestamps under `options` (see time_column).
 inline bool SendsTimestamps(const ConvertOptions& options) {
   return options.time_column &&
-         (options.time_unit.has_value() || options.resample_hz > 0 || options.max_gap_s > 0);
+         (options.time_unit.has_value() || options.resample_hz > 0 || options.max_gap_ns > 0);
 }
 
 // Runs the command; returns its exit code (exit_codes.h).

@@ -36,6 +36,11 @@ absl::Status ParseTime(absl::string_view text, TimeUnit unit, int64_t* ns);
 // Writes `ns` in `unit` as the shortest exact decimal.
 std::string FormatTime(int64_t ns, TimeUnit unit);
 
+// Rounds `seconds` (a flag's value, such as --max_gap) to the nearest integer nanosecond.
+// Errors (kInvalidArgument): NaN, or outside int64 nanoseconds (|seconds| of about 9.22e9 or
+// more), where a plain conversion would be undefined behaviour.
+absl::StatusOr<int64_t> SecondsToNanoseconds(double seconds);
+
 }  // namespace orient::cli
 
 #endif  // ORIENT_CLIENT_CPP_TIME_COLUMN_H_
