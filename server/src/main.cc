@@ -23,6 +23,7 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/grpcpp.h>
@@ -35,6 +36,7 @@
 #include "absl/synchronization/mutex.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
+#include "orient/base/status_macros.h"
 #include "orient/server/limits.h"
 #include "orient/server/limits_flags.h"
 #include "orient/server/log.h"
@@ -84,6 +86,135 @@ ABSL_FLAG(std::string, auth_token_file, "",
 
 namespace {
 
+using orient::server::LogEvent;
+using orient::server::LogLevel;
+
+// Every start-up setting, read from the flags and checked.
+struct OrientdConfig {
+  orient::server::ServiceOptions options;  // with the stream limits
+  orient::server::ServerLimits limits;
+  orient::server::SecurityFlags security_flags;
+  orient::server::ServerSecurity security;  // the files of security_flags, read
+  std::string listen;
+  std::string metrics_listen;  // empty: off
+  absl::Duration shutdown_delay;
+  absl::Duration shutdown_grace;
+  int worker_threads = 1;  // resolved: 0 became one per CPU
+};
+
+// The running servers. Members are destroyed in reverse order: the watch and the metrics
+// server stop before the gRPC server goes (the service, owned by main, outlives them all).
+struct Serving {
+  std::unique_ptr<grpc::Server> server;
+  std::unique_ptr<orient::server::MetricsServer> metrics;  // null without --metrics_listen
+  std::unique_ptr<orient::server::ListenerWatch> watch;    // null when the watch is off
+  std::string address;                                     // --listen with the port bound
+};
+
+// Blocks the shutdown signals before any thread exists: every thread inherits the mask, and
+// only sigwait receives them, as a plain call (no async-signal handler).
+sigset_t BlockShutdownSignals() {
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  return signals;
+}
+
+const char* SignalName(int sig) { return sig == SIGINT ? "SIGINT" : "SIGTERM"; }
+
+// Prints "orientd: MESSAGE" on stderr and returns `exit_status`.
+int Refuse(const absl::Status& status, int exit_status) {
+  std::fprintf(stderr, "orientd: %s\n", std::string(status.message()).c_str());
+  return exit_status;
+}
+
+// Parses the flags (Abseil itself exits on an unknown flag or a bad value). orientd takes no
+// positional argument: one is a mistake, such as "--tune_malloc false" for --tune_malloc=false.
+absl::Status ParseFlags(int argc, char** argv) {
+  absl::SetProgramUsageMessage("The Orient orientation-conversion gRPC server.");
+  const std::vector<char*> positional = absl::ParseCommandLine(argc, argv);
+  if (positional.size() > 1) {  // positional[0] is the program
+    return absl::InvalidArgumentError(
+        absl::StrCat("unexpected argument '", positional[1],
+                     "': orientd takes only flags, each as --name=value (--help lists them)"));
+  }
+  return absl::OkStatus();
+}
+
+// Process-wide settings, before any server thread exists.
+void TuneProcess() {
+  // Debian's Abseil checks every Mutex acquisition for lock-order cycles (a debug aid: a
+  // graph lookup per Lock, seen in profiles of the stream path). Our locks are never nested.
+  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
+  if (absl::GetFlag(FLAGS_tune_malloc) && !orient::server::TuneMallocForMessages()) {
+    LogEvent("malloc_tuning_refused", LogLevel::kWarning)
+        .Add("note", "glibc refused the settings; its defaults stay")
+        .Log();
+  }
+}
+
+// Reads and checks every flag of the server, and reads the security files. An error
+// (kInvalidArgument, or the security file's code) names the flag; orientd then exits 2.
+absl::StatusOr<OrientdConfig> ConfigFromFlags() {
+  OrientdConfig c;
+  c.options.max_batch = absl::GetFlag(FLAGS_max_batch);
+  c.options.max_message_bytes = absl::GetFlag(FLAGS_max_message_bytes);
+  c.options.inline_samples = absl::GetFlag(FLAGS_inline_samples);
+  if (c.options.inline_samples < 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--inline_samples=", c.options.inline_samples, " must be 0 or more"));
+  }
+  if (c.options.max_batch < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--max_batch=", c.options.max_batch, " must be at least 1"));
+  }
+  if (c.options.max_message_bytes < 1024 || c.options.max_message_bytes > INT_MAX) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--max_message_bytes=", c.options.max_message_bytes, " must be in [1024, ", INT_MAX, "]"));
+  }
+  c.worker_threads = absl::GetFlag(FLAGS_worker_threads);
+  if (c.worker_threads < 0) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--worker_threads=", c.worker_threads, " must be 0 (one per CPU) or more"));
+  }
+  if (c.worker_threads == 0) c.worker_threads = std::max(1u, std::thread::hardware_concurrency());
+  c.limits = orient::server::LimitsFromFlags();
+  ORIENT_RETURN_IF_ERROR(orient::server::AddStreamLimitsFromFlags(&c.options));
+  ORIENT_RETURN_IF_ERROR(orient::server::ValidateLimits(c.limits));
+  c.security_flags.tls_cert = absl::GetFlag(FLAGS_tls_cert);
+  c.security_flags.tls_key = absl::GetFlag(FLAGS_tls_key);
+  c.security_flags.tls_client_ca = absl::GetFlag(FLAGS_tls_client_ca);
+  c.security_flags.auth_token_file = absl::GetFlag(FLAGS_auth_token_file);
+  ORIENT_ASSIGN_OR_RETURN(c.security, orient::server::LoadServerSecurity(c.security_flags));
+  c.shutdown_grace = absl::GetFlag(FLAGS_shutdown_grace);
+  if (c.shutdown_grace < absl::ZeroDuration()) {
+    return absl::InvalidArgumentError("--shutdown_grace must not be negative");
+  }
+  c.shutdown_delay = absl::GetFlag(FLAGS_shutdown_delay);
+  if (c.shutdown_delay < absl::ZeroDuration() || c.shutdown_delay > c.shutdown_grace) {
+    return absl::InvalidArgumentError("--shutdown_delay must be in [0, --shutdown_grace]");
+  }
+  c.listen = absl::GetFlag(FLAGS_listen);
+  c.metrics_listen = absl::GetFlag(FLAGS_metrics_listen);
+  return c;
+}
+
+// Logs flags that are valid alone but work badly together.
+void LogConfigWarnings(const OrientdConfig& config) {
+  // The largest result: a full batch of matrices (9 doubles a sample) and a gimbal flag.
+  if (static_cast<int64_t>(config.options.max_batch) * (9 * 8 + 1) >
+      config.options.max_message_bytes) {
+    LogEvent("config_warning", LogLevel::kWarning)
+        .Add("msg", "a full batch of matrices would exceed --max_message_bytes; such batches "
+                    "get RESOURCE_EXHAUSTED")
+        .Add("max_batch", config.options.max_batch)
+        .Add("max_message_bytes", config.options.max_message_bytes)
+        .Log();
+  }
+}
+
 // "HOST:PORT" with the port replaced by the one actually bound (for --listen=HOST:0).
 std::string BoundAddress(const std::string& listen, int port) {
   const std::string::size_type colon = listen.rfind(':');
@@ -91,194 +222,146 @@ std::string BoundAddress(const std::string& listen, int port) {
   return absl::StrCat(host, ":", port);
 }
 
-const char* SignalName(int sig) { return sig == SIGINT ? "SIGINT" : "SIGTERM"; }
-
-}  // namespace
-
-int main(int argc, char** argv) {
-  // Block the shutdown signals before any thread exists: every thread inherits the mask, and
-  // only the sigwait below receives them, as a plain call (no async-signal handler).
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
-
-  absl::SetProgramUsageMessage("The Orient orientation-conversion gRPC server.");
-  absl::ParseCommandLine(argc, argv);
-  // Debian's Abseil checks every Mutex acquisition for lock-order cycles (a debug aid: a
-  // graph lookup per Lock, seen in profiles of the stream path). Our locks are never nested.
-  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
-  if (absl::GetFlag(FLAGS_tune_malloc) && !orient::server::TuneMallocForMessages()) {
-    orient::server::LogEvent("malloc_tuning_refused", orient::server::LogLevel::kWarning)
-        .Add("note", "glibc refused the settings; its defaults stay")
-        .Log();
-  }
-
-  orient::server::ServiceOptions options;
-  options.max_batch = absl::GetFlag(FLAGS_max_batch);
-  options.max_message_bytes = absl::GetFlag(FLAGS_max_message_bytes);
-  options.inline_samples = absl::GetFlag(FLAGS_inline_samples);
-  if (options.inline_samples < 0) {
-    std::fprintf(stderr, "orientd: --inline_samples=%d must be 0 or more\n",
-                 options.inline_samples);
-    return 2;
-  }
-  const std::string listen = absl::GetFlag(FLAGS_listen);
-  const absl::Duration grace = absl::GetFlag(FLAGS_shutdown_grace);
-  int workers = absl::GetFlag(FLAGS_worker_threads);
-  if (options.max_batch < 1) {
-    std::fprintf(stderr, "orientd: --max_batch=%d must be at least 1\n", options.max_batch);
-    return 2;
-  }
-  if (options.max_message_bytes < 1024 || options.max_message_bytes > INT_MAX) {
-    std::fprintf(stderr, "orientd: --max_message_bytes=%lld must be in [1024, %d]\n",
-                 static_cast<long long>(options.max_message_bytes), INT_MAX);
-    return 2;
-  }
-  if (workers < 0) {
-    std::fprintf(stderr, "orientd: --worker_threads=%d must be 0 (one per CPU) or more\n",
-                 workers);
-    return 2;
-  }
-  const orient::server::ServerLimits limits = orient::server::LimitsFromFlags();
-  for (absl::Status s : {orient::server::AddStreamLimitsFromFlags(&options),
-                         orient::server::ValidateLimits(limits)}) {
-    if (!s.ok()) {
-      std::fprintf(stderr, "orientd: %s\n", std::string(s.message()).c_str());
-      return 2;
-    }
-  }
-  orient::server::SecurityFlags security_flags;
-  security_flags.tls_cert = absl::GetFlag(FLAGS_tls_cert);
-  security_flags.tls_key = absl::GetFlag(FLAGS_tls_key);
-  security_flags.tls_client_ca = absl::GetFlag(FLAGS_tls_client_ca);
-  security_flags.auth_token_file = absl::GetFlag(FLAGS_auth_token_file);
-  absl::StatusOr<orient::server::ServerSecurity> security =
-      orient::server::LoadServerSecurity(security_flags);
-  if (!security.ok()) {
-    std::fprintf(stderr, "orientd: %s\n", std::string(security.status().message()).c_str());
-    return 2;
-  }
-  if (workers == 0) workers = std::max(1u, std::thread::hardware_concurrency());
-  if (grace < absl::ZeroDuration()) {
-    std::fprintf(stderr, "orientd: --shutdown_grace must not be negative\n");
-    return 2;
-  }
-  const absl::Duration delay = absl::GetFlag(FLAGS_shutdown_delay);
-  if (delay < absl::ZeroDuration() || delay > grace) {
-    std::fprintf(stderr, "orientd: --shutdown_delay must be in [0, --shutdown_grace]\n");
-    return 2;
-  }
-
-  // The largest result: a full batch of matrices (9 doubles a sample) and a gimbal flag.
-  if (static_cast<int64_t>(options.max_batch) * (9 * 8 + 1) > options.max_message_bytes) {
-    orient::server::LogEvent("config_warning", orient::server::LogLevel::kWarning)
-        .Add("msg", "a full batch of matrices would exceed --max_message_bytes; such batches "
-                    "get RESOURCE_EXHAUSTED")
-        .Add("max_batch", options.max_batch)
-        .Add("max_message_bytes", options.max_message_bytes)
-        .Log();
-  }
-
-  orient::server::OrientService service(options, workers);
-  service.RequireTokens(security->tokens);
-
+// Builds and starts the gRPC server with health (SERVING) and reflection, then the metrics
+// server and the listener watch. Errors: kInvalidArgument for a malformed --metrics_listen
+// (exit 2); otherwise a port, gRPC's or the metrics', that cannot be bound (exit 1).
+absl::StatusOr<Serving> StartServing(const OrientdConfig& config,
+                                     orient::server::OrientService* service) {
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
-  int port = 0;
-  orient::server::LogEvent("open_files")
-      .Add("result", orient::server::RaiseOpenFileLimit(limits.open_files))
+  LogEvent("open_files")
+      .Add("result", orient::server::RaiseOpenFileLimit(config.limits.open_files))
       .Log();
+  int port = 0;
   grpc::ServerBuilder builder;
-  orient::server::ApplyLimits(limits, &builder);
-  builder.AddListeningPort(listen, security->credentials, &port)
-      .SetMaxReceiveMessageSize(static_cast<int>(options.max_message_bytes))
-      .SetMaxSendMessageSize(static_cast<int>(options.max_message_bytes))
-      .RegisterService(&service);
-  std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
-  if (server == nullptr || port == 0) {
-    std::fprintf(stderr, "orientd: cannot listen on %s%s\n", listen.c_str(),
-                 security->tls ? " (or gRPC refused --tls_cert/--tls_key: see its log above)"
-                               : "");
-    return 1;
+  orient::server::ApplyLimits(config.limits, &builder);
+  builder.AddListeningPort(config.listen, config.security.credentials, &port)
+      .SetMaxReceiveMessageSize(static_cast<int>(config.options.max_message_bytes))
+      .SetMaxSendMessageSize(static_cast<int>(config.options.max_message_bytes))
+      .RegisterService(service);
+  Serving serving;
+  serving.server = builder.BuildAndStart();
+  if (serving.server == nullptr || port == 0) {
+    return absl::UnavailableError(absl::StrCat(
+        "cannot listen on ", config.listen,
+        config.security.tls ? " (or gRPC refused --tls_cert/--tls_key: see its log above)" : ""));
   }
-  grpc::HealthCheckServiceInterface* health = server->GetHealthCheckService();
+  grpc::HealthCheckServiceInterface* health = serving.server->GetHealthCheckService();
   health->SetServingStatus(true);
   health->SetServingStatus(orient::v1::OrientService::service_full_name(), true);
 
-  std::unique_ptr<orient::server::MetricsServer> metrics;
-  const std::string metrics_listen = absl::GetFlag(FLAGS_metrics_listen);
-  if (!metrics_listen.empty()) {
-    absl::StatusOr<std::unique_ptr<orient::server::MetricsServer>> started =
-        orient::server::MetricsServer::Start(metrics_listen, service.metrics());
-    if (!started.ok()) {
-      std::fprintf(stderr, "orientd: %s\n", std::string(started.status().message()).c_str());
-      server->Shutdown();
-      return started.status().code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
+  if (!config.metrics_listen.empty()) {
+    absl::StatusOr<std::unique_ptr<orient::server::MetricsServer>> metrics =
+        orient::server::MetricsServer::Start(config.metrics_listen, service->metrics());
+    if (!metrics.ok()) {
+      serving.server->Shutdown();
+      return metrics.status();
     }
-    metrics = *std::move(started);
+    serving.metrics = *std::move(metrics);
   }
+  serving.address = BoundAddress(config.listen, port);
+  serving.watch = orient::server::ListenerWatchFromFlags(
+      config.listen.substr(0, config.listen.rfind(':')), port);
+  if (serving.watch != nullptr) serving.watch->Start();
+  return serving;
+}
 
-  const std::string address = BoundAddress(listen, port);
-  std::unique_ptr<orient::server::ListenerWatch> watch =
-      orient::server::ListenerWatchFromFlags(listen.substr(0, listen.rfind(':')), port);
-  if (watch != nullptr) watch->Start();
-  std::printf("orientd listening on %s\n", address.c_str());
-  if (metrics != nullptr) std::printf("orientd metrics on %s\n", metrics->address().c_str());
+// Prints the bound addresses on stdout (what tests and scripts wait for), then logs
+// event=serving with the values in force and the security line.
+void AnnounceServing(const OrientdConfig& config, const Serving& serving) {
+  std::printf("orientd listening on %s\n", serving.address.c_str());
+  if (serving.metrics != nullptr) {
+    std::printf("orientd metrics on %s\n", serving.metrics->address().c_str());
+  }
   std::fflush(stdout);
-  orient::server::LogEvent("serving")
-      .Add("address", address)
-      .Add("metrics", metrics != nullptr ? metrics->address() : "off")
-      .Add("max_batch", options.max_batch)
-      .Add("max_message_bytes", options.max_message_bytes)
-      .Add("worker_threads", workers)
-      .AddSeconds("shutdown_grace_s", grace)
-      .Add("max_streams", options.max_streams)
-      .AddSeconds("stream_idle_timeout_s", options.stream_idle_timeout)
-      .Add("limits", orient::server::LimitsText(limits))
+  LogEvent("serving")
+      .Add("address", serving.address)
+      .Add("metrics", serving.metrics != nullptr ? serving.metrics->address() : "off")
+      .Add("max_batch", config.options.max_batch)
+      .Add("max_message_bytes", config.options.max_message_bytes)
+      .Add("worker_threads", config.worker_threads)
+      .AddSeconds("shutdown_grace_s", config.shutdown_grace)
+      .Add("max_streams", config.options.max_streams)
+      .AddSeconds("stream_idle_timeout_s", config.options.stream_idle_timeout)
+      .Add("limits", orient::server::LimitsText(config.limits))
       .Log();
-  orient::server::LogSecurity(address, security_flags, *security);
+  orient::server::LogSecurity(serving.address, config.security_flags, config.security);
+}
 
+// Waits for SIGINT or SIGTERM (blocked in every thread) and returns it.
+int WaitForSignal(const sigset_t& signals) {
   int sig = 0;
   sigwait(&signals, &sig);
-  const absl::Time grace_end = absl::Now() + grace;
-  orient::server::LogEvent("shutdown_start")
-      .Add("signal", SignalName(sig))
-      .Add("open_streams", service.open_streams())
-      .AddSeconds("delay_s", delay)
-      .AddSeconds("grace_s", grace)
-      .Log();
+  return sig;
+}
+
+// From now on a second signal exits at once, with status 1.
+void ExitOnSecondSignal(const sigset_t& signals) {
   std::thread([signals] {
-    int again = 0;
-    sigwait(&signals, &again);
-    orient::server::LogEvent("shutdown_forced", orient::server::LogLevel::kWarning)
-        .Add("signal", SignalName(again))
+    LogEvent("shutdown_forced", LogLevel::kWarning)
+        .Add("signal", SignalName(WaitForSignal(signals)))
         .Log();
     std::_Exit(1);
   }).detach();
+}
 
-  if (watch != nullptr) watch->Stop();  // Shutdown closes the listener on purpose
-  health->SetServingStatus(false);
+// The graceful shutdown after `sig`, step by step as the top of this file tells it.
+void ShutDown(const OrientdConfig& config, int sig, const sigset_t& signals,
+              orient::server::OrientService* service, Serving* serving) {
+  const absl::Time grace_end = absl::Now() + config.shutdown_grace;
+  LogEvent("shutdown_start")
+      .Add("signal", SignalName(sig))
+      .Add("open_streams", service->open_streams())
+      .AddSeconds("delay_s", config.shutdown_delay)
+      .AddSeconds("grace_s", config.shutdown_grace)
+      .Log();
+  ExitOnSecondSignal(signals);
+
+  if (serving->watch != nullptr) serving->watch->Stop();  // Shutdown closes the listener on purpose
+  serving->server->GetHealthCheckService()->SetServingStatus(false);
   // Health watchers (clients' round_robin) learn NOT_SERVING and stop picking this server;
   // calls that still arrive meanwhile are served, not refused.
-  absl::SleepFor(delay);
+  absl::SleepFor(config.shutdown_delay);
   // Stops accepting calls and waits for those in flight; past the hard deadline it cancels
   // them (a backstop: the streams are ended cleanly below before that).
-  std::thread shutdown([&server, grace_end] {
+  grpc::Server* server = serving->server.get();
+  std::thread shutdown([server, grace_end] {
     server->Shutdown(absl::ToChronoTime(grace_end + absl::Seconds(5)));
   });
-  if (!service.WaitForStreams(grace_end)) {
-    const int n = service.StopStreams(absl::StatusCode::kUnavailable,
-                                      "orientd is shutting down; every request read was "
-                                      "answered; reconnect to continue");
-    orient::server::LogEvent("grace_over", orient::server::LogLevel::kWarning)
+  if (!service->WaitForStreams(grace_end)) {
+    const int n = service->StopStreams(absl::StatusCode::kUnavailable,
+                                       "orientd is shutting down; every request read was "
+                                       "answered; reconnect to continue");
+    LogEvent("grace_over", LogLevel::kWarning)
         .Add("streams_ended", n)
         .Add("status", "UNAVAILABLE")
         .Log();
   }
   shutdown.join();
   server->Wait();
-  orient::server::LogEvent("stopped").Log();
+  LogEvent("stopped").Log();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const sigset_t signals = BlockShutdownSignals();
+  if (absl::Status parsed = ParseFlags(argc, argv); !parsed.ok()) return Refuse(parsed, 2);
+  TuneProcess();
+  absl::StatusOr<OrientdConfig> config = ConfigFromFlags();
+  if (!config.ok()) return Refuse(config.status(), 2);
+  LogConfigWarnings(*config);
+
+  orient::server::OrientService service(config->options, config->worker_threads);
+  service.RequireTokens(config->security.tokens);
+  absl::StatusOr<Serving> serving = StartServing(*config, &service);
+  if (!serving.ok()) {
+    const bool bad_flag = serving.status().code() == absl::StatusCode::kInvalidArgument;
+    return Refuse(serving.status(), bad_flag ? 2 : 1);
+  }
+  AnnounceServing(*config, *serving);
+
+  const int sig = WaitForSignal(signals);
+  ShutDown(*config, sig, signals, &service, &*serving);
   return 0;
 }

@@ -1,6 +1,7 @@
 // orientd's security flags at start: clear errors (exit 2, naming the flag) for bad
-// combinations and files, and the loud warning for plaintext off loopback. Only binds
-// 127.0.0.1, except one brief 0.0.0.0:0 start that receives no traffic.
+// combinations and files, and for a stray positional argument; and the loud warning for
+// plaintext off loopback. Only binds 127.0.0.1, except one brief 0.0.0.0:0 start that
+// receives no traffic.
 #include <string>
 #include <vector>
 
@@ -66,6 +67,21 @@ TEST_F(StartupTest, BadSecurityFlagsExitTwoNamingTheFlag) {
     EXPECT_EQ(run.exit_code, 2) << c.name << "\n" << run.err;
     EXPECT_THAT(run.err, HasSubstr(c.expected)) << c.name;
     EXPECT_THAT(run.err, Not(HasSubstr("bad token"))) << c.name << ": the error shows a token";
+  }
+}
+
+TEST_F(StartupTest, PositionalArgumentExitsTwoNamingIt) {
+  // "--tune_malloc false" leaves "false" behind: a bool flag takes its value only after '='.
+  const std::vector<std::vector<std::string>> cases = {
+      {"stray"}, {"--tune_malloc", "false"}, {"--", "stray"}};
+  for (const std::vector<std::string>& flags : cases) {
+    std::vector<std::string> args = {"--listen=127.0.0.1:0"};
+    args.insert(args.end(), flags.begin(), flags.end());
+    StartupRun run = RunOrientdStartup(args);
+    const std::string& stray = flags.back();
+    EXPECT_FALSE(run.listened) << stray;
+    EXPECT_EQ(run.exit_code, 2) << stray << "\n" << run.err;
+    EXPECT_THAT(run.err, HasSubstr("orientd: unexpected argument '" + stray + "'"));
   }
 }
 
