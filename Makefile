@@ -4,7 +4,7 @@ BUILD_TYPE ?= RelWithDebInfo
 JOBS ?= $(shell nproc)
 LISTEN ?= 127.0.0.1:50051
 
-.PHONY: all deps configure build test run bench clean test-sanitize fuzz
+.PHONY: all deps configure build test run bench clean test-sanitize fuzz format
 
 all: build
 
@@ -40,6 +40,10 @@ bench: build
 
 clean:
 	rm -rf $(BUILD_DIR)
+
+# Lays out every C++ file as .clang-format says (clang-format 14); make test checks it.
+format:
+	@bash scripts/check-format.sh --fix
 
 # Starts orientd on a free loopback port, runs both samples (client/examples/demo.sh), stops it.
 .PHONY: demo

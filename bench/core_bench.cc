@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "bench/plain_kernels.h"
-#include "orient/core/convert.h"
 #include "internal/batch.h"
+#include "orient/core/convert.h"
 
 namespace {
 
@@ -146,8 +146,8 @@ void BM_Eigen_MatrixToQuat(benchmark::State& state) {
   std::vector<double> out(4 * kBatch);
   for (auto _ : state) {
     for (int i = 0; i < kBatch; ++i) {
-      const Eigen::Quaterniond q(
-          Eigen::Matrix3d(Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(&m[9 * i])));
+      const Eigen::Quaterniond q(Eigen::Matrix3d(
+          Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(&m[9 * i])));
       out[4 * i] = q.w(), out[4 * i + 1] = q.x(), out[4 * i + 2] = q.y(), out[4 * i + 3] = q.z();
     }
     benchmark::DoNotOptimize(out.data());

@@ -4,18 +4,17 @@
 // orientd, it shows what gRPC itself costs on this machine.
 //
 //   build/bin/orient_echo --listen=127.0.0.1:0   → "orient_echo listening on 127.0.0.1:PORT"
+#include <grpcpp/grpcpp.h>
 #include <signal.h>
 
 #include <cstdio>
 #include <memory>
 #include <string>
 
-#include <grpcpp/grpcpp.h>
-
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
-#include "orient/v1/orient_service.grpc.pb.h"
 #include "orient/server/malloc_tuning.h"
+#include "orient/v1/orient_service.grpc.pb.h"
 
 ABSL_FLAG(std::string, listen, "127.0.0.1:0", "Address to listen on (loopback by default).");
 ABSL_FLAG(bool, tune_malloc, true, "The same malloc settings as orientd's --tune_malloc.");

@@ -12,6 +12,8 @@
 //   build/bin/orient_load                         # the whole matrix, a table
 //   build/bin/orient_load --batch=256 --streams=8 --seconds=3 --json
 
+#include <grpcpp/grpcpp.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -24,16 +26,14 @@
 #include <utility>
 #include <vector>
 
-#include <grpcpp/grpcpp.h>
-
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "bench/server_process.h"
-#include "orient/v1/orient_service.grpc.pb.h"
 #include "orient/server/malloc_tuning.h"
+#include "orient/v1/orient_service.grpc.pb.h"
 
 ABSL_FLAG(std::string, orientd, ORIENT_LOAD_ORIENTD, "Path of the orientd binary.");
 ABSL_FLAG(std::string, echo, ORIENT_LOAD_ECHO, "Path of the orient_echo baseline binary.");
@@ -305,7 +305,7 @@ int main(int argc, char** argv) {
   if (tune_malloc) orient::server::TuneMallocForMessages();
 
   const std::vector<std::string> malloc_flag = {tune_malloc ? "--tune_malloc=true"
-                                                           : "--tune_malloc=false"};
+                                                            : "--tune_malloc=false"};
   orient::bench::ServerProcess orient(absl::GetFlag(FLAGS_orientd), malloc_flag);
   orient::bench::ServerProcess echo(absl::GetFlag(FLAGS_echo), malloc_flag);
   if (orient.address().empty() || echo.address().empty()) {
@@ -338,9 +338,11 @@ int main(int argc, char** argv) {
             a[r] = Measure(m, orient.address(), b, k, seconds);
           }
           if (absl::GetFlag(FLAGS_verbose)) {
-            std::fprintf(stderr, "%s B=%d K=%d round %d: orientd %.0f/s p50 %.1f us, echo %.0f/s "
-                         "p50 %.1f us\n", m.c_str(), b, k, r + 1, a[r].samples_per_s,
-                         a[r].p50_us, e[r].samples_per_s, e[r].p50_us);
+            std::fprintf(stderr,
+                         "%s B=%d K=%d round %d: orientd %.0f/s p50 %.1f us, echo %.0f/s "
+                         "p50 %.1f us\n",
+                         m.c_str(), b, k, r + 1, a[r].samples_per_s, a[r].p50_us,
+                         e[r].samples_per_s, e[r].p50_us);
           }
         }
         const Summary sum = Summarize(a, e);
@@ -356,14 +358,15 @@ int main(int argc, char** argv) {
               sum.p50_ratio);
         } else {
           std::printf("%-9s %6d %7d %16.0f %16.0f %7.3f %8.1f/%-9.1f %8.1f/%-9.1f %9.3f\n",
-                      m.c_str(), b, k, sum.orient.samples_per_s, sum.echo.samples_per_s,
-                      sum.ratio, sum.orient.p50_us, sum.orient.p99_us, sum.echo.p50_us,
-                      sum.echo.p99_us, sum.p50_ratio);
+                      m.c_str(), b, k, sum.orient.samples_per_s, sum.echo.samples_per_s, sum.ratio,
+                      sum.orient.p50_us, sum.orient.p99_us, sum.echo.p50_us, sum.echo.p99_us,
+                      sum.p50_ratio);
         }
         std::fflush(stdout);
       }
     }
   }
-  if (failures > 0) std::fprintf(stderr, "orient_load: %d measurements got nothing back\n", failures);
+  if (failures > 0)
+    std::fprintf(stderr, "orient_load: %d measurements got nothing back\n", failures);
   return failures > 0 ? 1 : 0;
 }

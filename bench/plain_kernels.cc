@@ -15,8 +15,7 @@ namespace orient::bench {
 using internal::Atan2;
 using internal::SinCos;
 
-ORIENT_BENCH_KERNEL void PlainQuatToYpr(const double* __restrict q, int n,
-                                        double* __restrict ypr) {
+ORIENT_BENCH_KERNEL void PlainQuatToYpr(const double* __restrict q, int n, double* __restrict ypr) {
   for (int i = 0; i < n; ++i) {
     const double w = q[4 * i], x = q[4 * i + 1], y = q[4 * i + 2], z = q[4 * i + 3];
     const double roll = Atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y));
@@ -30,8 +29,7 @@ ORIENT_BENCH_KERNEL void PlainQuatToYpr(const double* __restrict q, int n,
   }
 }
 
-ORIENT_BENCH_KERNEL void PlainYprToQuat(const double* __restrict ypr, int n,
-                                        double* __restrict q) {
+ORIENT_BENCH_KERNEL void PlainYprToQuat(const double* __restrict ypr, int n, double* __restrict q) {
   for (int i = 0; i < n; ++i) {
     double sy, cy, sp, cp, sr, cr;
     SinCos(ypr[3 * i] / 2, &sy, &cy);

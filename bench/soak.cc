@@ -11,6 +11,7 @@
 // --check fails on any call error, on a response that does not answer its request, or when
 // RSS after the warm-up (the first quarter, at least 3 s) exceeds its value at the warm-up's
 // end by more than --max_rss_growth_mib. No timing is checked.
+#include <grpcpp/grpcpp.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -26,8 +27,6 @@
 #include <thread>
 #include <vector>
 
-#include <grpcpp/grpcpp.h>
-
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
@@ -38,7 +37,8 @@
 #include "orient/v1/orient_service.grpc.pb.h"
 
 ABSL_FLAG(std::string, orientd, ORIENT_SOAK_ORIENTD, "Path of the orientd binary to start.");
-ABSL_FLAG(std::string, server, "", "Use this running orientd (HOST:PORT) instead; RSS then "
+ABSL_FLAG(std::string, server, "",
+          "Use this running orientd (HOST:PORT) instead; RSS then "
           "needs --server_pid.");
 ABSL_FLAG(int, server_pid, 0, "With --server: its pid, for the RSS samples.");
 ABSL_FLAG(double, seconds, 20, "How long the load runs.");
@@ -101,9 +101,7 @@ std::vector<double> Quaternions(int n, uint64_t seed) {
   return v;
 }
 
-double Micros(Clock::duration d) {
-  return std::chrono::duration<double, std::micro>(d).count();
-}
+double Micros(Clock::duration d) { return std::chrono::duration<double, std::micro>(d).count(); }
 
 std::chrono::system_clock::time_point Backstop(double seconds) {
   return std::chrono::system_clock::now() + std::chrono::seconds(60) +
@@ -244,8 +242,8 @@ int main(int argc, char** argv) {
   std::vector<std::thread> threads;
   for (int s = 0; s < streams; ++s) {
     threads.emplace_back(RunStreams, stubs[static_cast<size_t>(s) % stubs.size()].get(), batch,
-                         std::max(1, absl::GetFlag(FLAGS_stream_requests)), seconds, stop,
-                         100 + s, &stream_stats[static_cast<size_t>(s)]);
+                         std::max(1, absl::GetFlag(FLAGS_stream_requests)), seconds, stop, 100 + s,
+                         &stream_stats[static_cast<size_t>(s)]);
   }
   for (int u = 0; u < unary_clients; ++u) {
     threads.emplace_back(RunUnary, stubs[static_cast<size_t>(u + 1) % stubs.size()].get(), batch,
@@ -268,8 +266,10 @@ int main(int argc, char** argv) {
   for (const auto& [t, bytes] : rss) {
     if (rss_first < 0) rss_first = bytes;
     rss_last = bytes;
-    if (t <= warmup) rss_warm = bytes;
-    else rss_max_after = std::max(rss_max_after, bytes);
+    if (t <= warmup)
+      rss_warm = bytes;
+    else
+      rss_max_after = std::max(rss_max_after, bytes);
   }
   if (rss_warm < 0) rss_warm = rss_first;
 
@@ -291,15 +291,16 @@ int main(int argc, char** argv) {
       "\"p50_us\":%.0f,\"p99_us\":%.0f,\"errors\":%d},"
       "\"rss_mib\":{\"first\":%.1f,\"after_warmup\":%.1f,\"max_after_warmup\":%.1f,"
       "\"last\":%.1f,\"samples\":%d}}\n",
-      elapsed, streams, unary_clients, batch, st.calls, st.calls / elapsed,
-      st.samples / elapsed, Percentile(&st.latency_us, 0.5), Percentile(&st.latency_us, 0.99),
-      st.errors, un.calls, un.calls / elapsed, un.samples / elapsed,
-      Percentile(&un.latency_us, 0.5), Percentile(&un.latency_us, 0.99), un.errors,
-      rss_first / mib, rss_warm / mib, rss_max_after / mib, rss_last / mib,
-      static_cast<int>(rss.size()));
+      elapsed, streams, unary_clients, batch, st.calls, st.calls / elapsed, st.samples / elapsed,
+      Percentile(&st.latency_us, 0.5), Percentile(&st.latency_us, 0.99), st.errors, un.calls,
+      un.calls / elapsed, un.samples / elapsed, Percentile(&un.latency_us, 0.5),
+      Percentile(&un.latency_us, 0.99), un.errors, rss_first / mib, rss_warm / mib,
+      rss_max_after / mib, rss_last / mib, static_cast<int>(rss.size()));
   std::fflush(stdout);
-  if (st.errors > 0) std::fprintf(stderr, "orient_soak: first stream error: %s\n", st.first_error.c_str());
-  if (un.errors > 0) std::fprintf(stderr, "orient_soak: first unary error: %s\n", un.first_error.c_str());
+  if (st.errors > 0)
+    std::fprintf(stderr, "orient_soak: first stream error: %s\n", st.first_error.c_str());
+  if (un.errors > 0)
+    std::fprintf(stderr, "orient_soak: first unary error: %s\n", un.first_error.c_str());
 
   if (!absl::GetFlag(FLAGS_check)) return 0;
   bool ok = true;

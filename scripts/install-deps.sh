@@ -37,6 +37,8 @@ TEST_PACKAGES=(
   python3-yaml
   # make bench compares the core with scipy's Rotation (bench/scipy_compare.py)
   python3-scipy
+  # the format check of make test (scripts/check-format.sh pins clang-format 14)
+  clang-format-14
 )
 
 # The packages owning every shared library build/bin/orientd and build/bin/orient link

@@ -24,3 +24,8 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/CMakeLists.txt)
   add_subdirectory(fuzz)
 endif()
+
+# Every C++ file of ours as .clang-format says, by clang-format 14 (scripts/check-format.sh;
+# `make format` fixes them).
+add_test(NAME format.check COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
+set_tests_properties(format.check PROPERTIES TIMEOUT 300 LABELS format)

@@ -26,9 +26,9 @@ absl::StatusOr<std::vector<std::string>> ParseTokenLines(absl::string_view text,
     for (char c : line) {
       if (!IsTokenChar(c)) {
         // The line is a secret: say where and why, never what.
-        return absl::InvalidArgumentError(absl::StrCat(
-            source, ": line ", line_number,
-            ": a token must be printable ASCII without spaces (one token per line)"));
+        return absl::InvalidArgumentError(
+            absl::StrCat(source, ": line ", line_number,
+                         ": a token must be printable ASCII without spaces (one token per line)"));
       }
     }
     tokens.emplace_back(line);

@@ -33,10 +33,10 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "orient/base/status_macros.h"
 #include "orient/cli/csv.h"
 #include "orient/client/orient_client.h"
 #include "orient/client/status.h"
-#include "orient/base/status_macros.h"
 
 ABSL_FLAG(std::string, server, "127.0.0.1:50051", "orientd's address, HOST:PORT");
 ABSL_FLAG(std::string, input, ORIENT_EXAMPLE_DATA_DIR "/px4_x21_attitude.csv",

@@ -13,8 +13,8 @@ namespace {
 using internal::Quat;
 
 absl::Status NonFinite(const char* what, absl::Span<const double> v) {
-  return absl::InvalidArgumentError(absl::StrFormat(
-      "%s (%s): every value must be finite", what, absl::StrJoin(v, ", ")));
+  return absl::InvalidArgumentError(
+      absl::StrFormat("%s (%s): every value must be finite", what, absl::StrJoin(v, ", ")));
 }
 
 bool AllFinite(absl::Span<const double> v) {
@@ -47,8 +47,7 @@ absl::StatusOr<Quaternion> AxisAngle::ToQuaternion() const {
   SampleStatus st;
   if (!internal::DecodeAxisAngle(v, angle, &q, &st)) {
     return absl::InvalidArgumentError(absl::StrFormat(
-        "axis-angle has a zero axis with angle %g: a non-zero angle needs a non-zero axis",
-        angle));
+        "axis-angle has a zero axis with angle %g: a non-zero angle needs a non-zero axis", angle));
   }
   return Wrap(q);
 }

@@ -49,8 +49,7 @@ void Continuity::Apply(absl::Span<double> values, bool gimbal_locked) {
     for (int i = 0; i < 4; ++i) previous_[i] = values[i];
     has_previous_ = true;
   } else if (kind_ == Kind::kEuler) {
-    double a[3] = {reversed_ ? values[2] : values[0], values[1],
-                   reversed_ ? values[0] : values[2]};
+    double a[3] = {reversed_ ? values[2] : values[0], values[1], reversed_ ? values[0] : values[2]};
     ApplyEuler(a, gimbal_locked);
     values[0] = reversed_ ? a[2] : a[0];
     values[1] = a[1];
@@ -70,17 +69,15 @@ void Continuity::ApplyEuler(double* a, bool gimbal_locked) {
     // the rotation (which depends on the sequence and the end of the range) by trying both.
     const double to_rad = degrees_ ? internal::kRadPerDeg : 1.0;
     const internal::Quat target = internal::Canonical(internal::EulerToQuat(
-        axes_[0], axes_[1], axes_[2], intrinsic_, a[0] * to_rad, a[1] * to_rad,
-        a[2] * to_rad));
+        axes_[0], axes_[1], axes_[2], intrinsic_, a[0] * to_rad, a[1] * to_rad, a[2] * to_rad));
     double best[3] = {a[0], a[1], a[2]};
     double best_err = 1e300;
     for (double sign : {1.0, -1.0}) {
       const double c[3] = {a[0] + sign * (a[2] - p[2]), a[1], p[2]};
       const internal::Quat q = internal::EulerToQuat(axes_[0], axes_[1], axes_[2], intrinsic_,
-                                                     c[0] * to_rad, c[1] * to_rad,
-                                                     c[2] * to_rad);
-      const double dot = std::fabs(q.w * target.w + q.x * target.x + q.y * target.y +
-                                   q.z * target.z);
+                                                     c[0] * to_rad, c[1] * to_rad, c[2] * to_rad);
+      const double dot =
+          std::fabs(q.w * target.w + q.x * target.x + q.y * target.y + q.z * target.z);
       const double err = 1 - dot;
       if (err < best_err) {
         best_err = err;
@@ -93,8 +90,7 @@ void Continuity::ApplyEuler(double* a, bool gimbal_locked) {
   } else {
     // The two angle sets of the rotation, each unwrapped; keep the nearer.
     double s1[3] = {a[0], a[1], a[2]};
-    double s2[3] = {a[0] + half_turn_, proper_ ? -a[1] : half_turn_ - a[1],
-                    a[2] + half_turn_};
+    double s2[3] = {a[0] + half_turn_, proper_ ? -a[1] : half_turn_ - a[1], a[2] + half_turn_};
     for (double* s : {s1, s2}) {
       for (int i = 0; i < 3; ++i) s[i] = Unwrap(s[i], p[i], half_turn_);
     }

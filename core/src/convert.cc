@@ -47,14 +47,22 @@ struct Converter::Impl {
 
 absl::string_view SampleErrorName(SampleError e) {
   switch (e) {
-    case SampleError::kNone: return "none";
-    case SampleError::kNonFinite: return "non_finite";
-    case SampleError::kQuaternionNormTooSmall: return "quaternion_norm_too_small";
-    case SampleError::kMatrixNotOrthonormal: return "matrix_not_orthonormal";
-    case SampleError::kMatrixReflection: return "matrix_reflection";
-    case SampleError::kMatrixDegenerate: return "matrix_degenerate";
-    case SampleError::kZeroAxis: return "zero_axis";
-    case SampleError::kTimestampOutOfOrder: return "timestamp_out_of_order";
+    case SampleError::kNone:
+      return "none";
+    case SampleError::kNonFinite:
+      return "non_finite";
+    case SampleError::kQuaternionNormTooSmall:
+      return "quaternion_norm_too_small";
+    case SampleError::kMatrixNotOrthonormal:
+      return "matrix_not_orthonormal";
+    case SampleError::kMatrixReflection:
+      return "matrix_reflection";
+    case SampleError::kMatrixDegenerate:
+      return "matrix_degenerate";
+    case SampleError::kZeroAxis:
+      return "zero_axis";
+    case SampleError::kTimestampOutOfOrder:
+      return "timestamp_out_of_order";
   }
   return "unknown";
 }
@@ -83,9 +91,9 @@ absl::StatusOr<Converter> Converter::Create(const Spec& from, const Spec& to) {
   if (from.frame.has_value() != to.frame.has_value()) {
     const Spec& with = from.frame ? from : to;
     const Spec& without = from.frame ? to : from;
-    return absl::InvalidArgumentError(absl::StrCat(
-        "spec '", FormatSpec(with), "' has a frame but '", FormatSpec(without),
-        "' has none: give both sides a frame (e.g. @ned and @ros) or neither"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("spec '", FormatSpec(with), "' has a frame but '", FormatSpec(without),
+                     "' has none: give both sides a frame (e.g. @ned and @ros) or neither"));
   }
   std::optional<FrameChange> change;
   if (from.frame) {
@@ -107,9 +115,7 @@ const std::string& Converter::from_text() const { return impl_->from_text; }
 const std::string& Converter::to_text() const { return impl_->to_text; }
 int Converter::input_width() const { return impl_->in_width; }
 int Converter::output_width() const { return impl_->out_width; }
-const std::vector<std::string>& Converter::input_value_names() const {
-  return impl_->input_names;
-}
+const std::vector<std::string>& Converter::input_value_names() const { return impl_->input_names; }
 const std::vector<std::string>& Converter::output_value_names() const {
   return impl_->output_names;
 }
@@ -124,9 +130,9 @@ absl::StatusOr<size_t> Converter::CheckBatch(size_t value_count, size_t timestam
   }
   const size_t n = value_count / k;
   if (timestamp_count != 0 && timestamp_count != n) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "timestamps_ns: %d timestamps for %d samples; give none or one per sample",
-        timestamp_count, n));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("timestamps_ns: %d timestamps for %d samples; give none or one per sample",
+                        timestamp_count, n));
   }
   return n;
 }
@@ -141,8 +147,7 @@ void Converter::DecodeTiles(const double* in, size_t n, SampleStatus* status, bo
   internal::QuatTile tile;
   for (size_t start = 0; start < n; start += internal::kTile) {
     const int m = static_cast<int>(std::min<size_t>(internal::kTile, n - start));
-    internal::DecodeTile(c.from_layout, in + start * c.in_width, m, unit, &tile,
-                         &status[start]);
+    internal::DecodeTile(c.from_layout, in + start * c.in_width, m, unit, &tile, &status[start]);
     if (c.change) internal::ChangeFrameTile(c.change->exact(), m, &tile);
     sink(tile, start, m);
   }
@@ -153,8 +158,9 @@ void Converter::ConvertChecked(const double* in, size_t n, double* out,
   const Impl& c = *impl_;
   DecodeTiles(in, n, status, !internal::EncodeIsScaleFree(c.to_layout),
               [&](const internal::QuatTile& tile, size_t start, int m) {
-    internal::EncodeTile(c.to_layout, tile, m, out + start * c.out_width, &status[start]);
-  });
+                internal::EncodeTile(c.to_layout, tile, m, out + start * c.out_width,
+                                     &status[start]);
+              });
 }
 
 void Converter::ToQuaternionsChecked(const double* in, size_t n, double* q,
@@ -162,15 +168,15 @@ void Converter::ToQuaternionsChecked(const double* in, size_t n, double* q,
   const double nan = std::numeric_limits<double>::quiet_NaN();
   DecodeTiles(in, n, status, /*unit=*/true,
               [&](const internal::QuatTile& tile, size_t start, int m) {
-    double* o = q + 4 * start;
-    for (int l = 0; l < m; ++l) {
-      const bool ok = status[start + l].ok();
-      o[4 * l] = ok ? tile.w[l] : nan;
-      o[4 * l + 1] = ok ? tile.x[l] : nan;
-      o[4 * l + 2] = ok ? tile.y[l] : nan;
-      o[4 * l + 3] = ok ? tile.z[l] : nan;
-    }
-  });
+                double* o = q + 4 * start;
+                for (int l = 0; l < m; ++l) {
+                  const bool ok = status[start + l].ok();
+                  o[4 * l] = ok ? tile.w[l] : nan;
+                  o[4 * l + 1] = ok ? tile.x[l] : nan;
+                  o[4 * l + 2] = ok ? tile.y[l] : nan;
+                  o[4 * l + 3] = ok ? tile.z[l] : nan;
+                }
+              });
 }
 
 void Converter::FromQuaternionsChecked(const double* q, size_t n, double* out,
@@ -193,8 +199,7 @@ absl::Status Converter::Convert(absl::Span<const double> values,
                                 BatchReport* report) const {
   ORIENT_ASSIGN_OR_RETURN(const size_t n, CheckBatch(values.size(), timestamps_ns.size()));
   const bool flags = impl_->gimbal_flags;
-  const OutputSink::Buffers out =
-      sink->Reserve(n, impl_->out_width, flags, !timestamps_ns.empty());
+  const OutputSink::Buffers out = sink->Reserve(n, impl_->out_width, flags, !timestamps_ns.empty());
   report->input_status.resize(n);
   report->gaps.clear();
   SampleStatus* status = report->input_status.data();
@@ -230,8 +235,8 @@ absl::Status Converter::ToQuaternions(absl::Span<const double> in, absl::Span<do
   ORIENT_ASSIGN_OR_RETURN(const size_t n, CheckBatch(in.size(), 0));
   if (q.size() != 4 * n || status.size() != n) {
     return absl::InvalidArgumentError(absl::StrFormat(
-        "ToQuaternions: %d samples need %d quaternion values and %d statuses, got %d and %d",
-        n, 4 * n, n, q.size(), status.size()));
+        "ToQuaternions: %d samples need %d quaternion values and %d statuses, got %d and %d", n,
+        4 * n, n, q.size(), status.size()));
   }
   ToQuaternionsChecked(in.data(), n, q.data(), status.data());
   return absl::OkStatus();
@@ -252,8 +257,8 @@ absl::Status Converter::FromQuaternions(absl::Span<const double> q, absl::Span<d
 
 absl::StatusOr<Converter::Sample> Converter::ConvertOne(absl::Span<const double> in) const {
   if (in.size() != static_cast<size_t>(impl_->in_width)) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "expected %d values (%s), got %d", impl_->in_width, impl_->context, in.size()));
+    return absl::InvalidArgumentError(absl::StrFormat("expected %d values (%s), got %d",
+                                                      impl_->in_width, impl_->context, in.size()));
   }
   Sample sample;
   sample.values.resize(impl_->out_width);
@@ -266,8 +271,8 @@ absl::StatusOr<Converter::Sample> Converter::ConvertOne(absl::Span<const double>
 
 absl::Status Converter::SampleToStatus(const SampleStatus& s) const {
   if (s.ok()) return absl::OkStatus();
-  return absl::InvalidArgumentError(absl::StrCat(internal::SampleErrorText(s, impl_->from),
-                                                 " (", impl_->context, ")"));
+  return absl::InvalidArgumentError(
+      absl::StrCat(internal::SampleErrorText(s, impl_->from), " (", impl_->context, ")"));
 }
 
 }  // namespace orient

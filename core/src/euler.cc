@@ -19,33 +19,41 @@ absl::StatusOr<EulerSequence> EulerSequence::Parse(absl::string_view text) {
   for (int i = 0; i < 3; ++i) {
     const char c = text[i];
     switch (c) {
-      case 'x': case 'X': axes[i] = Axis::kX; break;
-      case 'y': case 'Y': axes[i] = Axis::kY; break;
-      case 'z': case 'Z': axes[i] = Axis::kZ; break;
+      case 'x':
+      case 'X':
+        axes[i] = Axis::kX;
+        break;
+      case 'y':
+      case 'Y':
+        axes[i] = Axis::kY;
+        break;
+      case 'z':
+      case 'Z':
+        axes[i] = Axis::kZ;
+        break;
       default:
         return absl::InvalidArgumentError(absl::StrCat(
-            "euler sequence '", text, "': letter '", std::string(1, c),
-            "' is not one of x, y, z"));
+            "euler sequence '", text, "': letter '", std::string(1, c), "' is not one of x, y, z"));
     }
     if (c >= 'X' && c <= 'Z') ++upper;
   }
   if (upper != 0 && upper != 3) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "euler sequence '", text,
-        "' mixes cases: all UPPERCASE is intrinsic, all lowercase extrinsic"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("euler sequence '", text,
+                     "' mixes cases: all UPPERCASE is intrinsic, all lowercase extrinsic"));
   }
   if (axes[0] == axes[1] || axes[1] == axes[2]) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "euler sequence '", text, "': neighbouring axes must differ"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("euler sequence '", text, "': neighbouring axes must differ"));
   }
   return EulerSequence(axes, upper == 3);
 }
 
 absl::StatusOr<EulerSequence> EulerSequence::Create(Axis a1, Axis a2, Axis a3, bool intrinsic) {
   if (a1 == a2 || a2 == a3) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "euler sequence '", EulerSequence({a1, a2, a3}, intrinsic).ToString(),
-        "': neighbouring axes must differ"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("euler sequence '", EulerSequence({a1, a2, a3}, intrinsic).ToString(),
+                     "': neighbouring axes must differ"));
   }
   return EulerSequence({a1, a2, a3}, intrinsic);
 }
@@ -84,21 +92,21 @@ EulerResult ToEuler(const Quaternion& q, const EulerSequence& sequence) {
   EulerResult r;
   r.gimbal_lock = internal::QuatToEuler(
       internal::Canonical({q.w(), q.x(), q.y(), q.z()}), static_cast<int>(sequence.axis(0)),
-      static_cast<int>(sequence.axis(1)), static_cast<int>(sequence.axis(2)),
-      sequence.intrinsic(), kGimbalLockTolerance, r.angles.data());
+      static_cast<int>(sequence.axis(1)), static_cast<int>(sequence.axis(2)), sequence.intrinsic(),
+      kGimbalLockTolerance, r.angles.data());
   return r;
 }
 
 absl::StatusOr<Quaternion> FromEuler(const EulerSequence& sequence, double a1, double a2,
                                      double a3) {
   if (!std::isfinite(a1) || !std::isfinite(a2) || !std::isfinite(a3)) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "euler angles (%g, %g, %g) for sequence '%s': every angle must be finite", a1, a2, a3,
-        sequence.ToString()));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("euler angles (%g, %g, %g) for sequence '%s': every angle must be finite",
+                        a1, a2, a3, sequence.ToString()));
   }
-  const internal::Quat q = internal::Canonical(internal::EulerToQuat(
-      static_cast<int>(sequence.axis(0)), static_cast<int>(sequence.axis(1)),
-      static_cast<int>(sequence.axis(2)), sequence.intrinsic(), a1, a2, a3));
+  const internal::Quat q = internal::Canonical(
+      internal::EulerToQuat(static_cast<int>(sequence.axis(0)), static_cast<int>(sequence.axis(1)),
+                            static_cast<int>(sequence.axis(2)), sequence.intrinsic(), a1, a2, a3));
   return Quaternion::FromUnitWxyzUnchecked(q.w, q.x, q.y, q.z);
 }
 

@@ -15,12 +15,18 @@ namespace {
 // Reference coordinates (F, L, U) of a direction.
 std::array<int, 3> Vector(Direction d) {
   switch (d) {
-    case Direction::kForward: return {1, 0, 0};
-    case Direction::kBack: return {-1, 0, 0};
-    case Direction::kLeft: return {0, 1, 0};
-    case Direction::kRight: return {0, -1, 0};
-    case Direction::kUp: return {0, 0, 1};
-    case Direction::kDown: return {0, 0, -1};
+    case Direction::kForward:
+      return {1, 0, 0};
+    case Direction::kBack:
+      return {-1, 0, 0};
+    case Direction::kLeft:
+      return {0, 1, 0};
+    case Direction::kRight:
+      return {0, -1, 0};
+    case Direction::kUp:
+      return {0, 0, 1};
+    case Direction::kDown:
+      return {0, 0, -1};
   }
   return {0, 0, 0};
 }
@@ -103,9 +109,9 @@ absl::StatusOr<Triad> Triad::Parse(absl::string_view letters, bool world) {
   const char* side = world ? "world" : "body";
   const std::string allowed = AllowedLetters(world);
   if (letters.size() != 3) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        side, " triad '", letters, "': expected 3 letters from ", allowed,
-        " (what +x, +y, +z point at)"));
+    return absl::InvalidArgumentError(absl::StrCat(side, " triad '", letters,
+                                                   "': expected 3 letters from ", allowed,
+                                                   " (what +x, +y, +z point at)"));
   }
   std::array<Direction, 3> axes;
   int seen[3] = {-1, -1, -1};
@@ -113,22 +119,22 @@ absl::StatusOr<Triad> Triad::Parse(absl::string_view letters, bool world) {
     const char c = letters[i];
     const FrameLetterInfo* letter = FindLetter(c);
     if (letter == nullptr) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          side, " triad '", letters, "': letter '", std::string(1, c), "' is not one of ",
-          allowed, " (uppercase)"));
+      return absl::InvalidArgumentError(absl::StrCat(side, " triad '", letters, "': letter '",
+                                                     std::string(1, c), "' is not one of ", allowed,
+                                                     " (uppercase)"));
     }
     if (letter->world_only && !world) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "body triad '", letters, "': compass letter '", std::string(1, c),
-          "' is for the world triad only; the body uses ", AllowedLetters(false)));
+      return absl::InvalidArgumentError(
+          absl::StrCat("body triad '", letters, "': compass letter '", std::string(1, c),
+                       "' is for the world triad only; the body uses ", AllowedLetters(false)));
     }
     const Direction d = letter->direction;
     const int pair = Pair(d);
     if (seen[pair] >= 0) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          side, " triad '", letters, "': '", std::string(1, letters[seen[pair]]), "' and '",
-          std::string(1, c), "' both lie on the ", PairName(pair),
-          " axis; a triad takes one letter from each of F/B, L/R, U/D"));
+      return absl::InvalidArgumentError(
+          absl::StrCat(side, " triad '", letters, "': '", std::string(1, letters[seen[pair]]),
+                       "' and '", std::string(1, c), "' both lie on the ", PairName(pair),
+                       " axis; a triad takes one letter from each of F/B, L/R, U/D"));
     }
     seen[pair] = i;
     axes[i] = d;
@@ -151,9 +157,8 @@ absl::StatusOr<Frame> Frame::FromTriads(const Triad& world, const Triad& body) {
   if (world.Handedness() != body.Handedness()) {
     auto hand = [](int h) { return h > 0 ? "right-handed" : "left-handed"; };
     return absl::InvalidArgumentError(absl::StrCat(
-        "frame '", world.letters(), "/", body.letters(), "': world '", world.letters(),
-        "' is ", hand(world.Handedness()), " but body '", body.letters(), "' is ",
-        hand(body.Handedness()),
+        "frame '", world.letters(), "/", body.letters(), "': world '", world.letters(), "' is ",
+        hand(world.Handedness()), " but body '", body.letters(), "' is ", hand(body.Handedness()),
         "; a rotation cannot take one to the other, so both must have the same handedness"));
   }
   return Frame(world, body, "");
@@ -186,9 +191,9 @@ absl::StatusOr<Frame> Frame::FromPreset(absl::string_view name) {
         "'", name, "' is not a preset name but triads; give them as world and body triads (",
         absl::StrJoin(names, ", "), " are the presets)"));
   }
-  return absl::InvalidArgumentError(absl::StrCat(
-      "unknown frame '", name, "': expected a preset (", absl::StrJoin(names, ", "),
-      ") or WORLD/BODY triads such as ENU/FLU"));
+  return absl::InvalidArgumentError(absl::StrCat("unknown frame '", name, "': expected a preset (",
+                                                 absl::StrJoin(names, ", "),
+                                                 ") or WORLD/BODY triads such as ENU/FLU"));
 }
 
 std::string Frame::ToString() const {

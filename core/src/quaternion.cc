@@ -15,9 +15,9 @@ absl::StatusOr<Quaternion> Quaternion::FromWxyz(double w, double x, double y, do
   }
   const double norm = internal::Norm4(w, x, y, z);
   if (norm < kMinQuaternionNorm) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "quaternion (w, x, y, z) = (%g, %g, %g, %g): norm %g is below %g", w, x, y, z, norm,
-        kMinQuaternionNorm));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("quaternion (w, x, y, z) = (%g, %g, %g, %g): norm %g is below %g", w, x, y,
+                        z, norm, kMinQuaternionNorm));
   }
   const internal::Quat q = internal::Normalized({w, x, y, z}, norm);
   return Quaternion(q.w, q.x, q.y, q.z);
@@ -52,8 +52,8 @@ std::string Quaternion::ToString() const {
 
 double AngleBetween(const Quaternion& a, const Quaternion& b) {
   // The relative rotation a* ⊗ b; 2·atan2(|v|, |w|) is accurate at every angle.
-  const internal::Quat r = internal::Mul(internal::Conj({a.w(), a.x(), a.y(), a.z()}),
-                                         {b.w(), b.x(), b.y(), b.z()});
+  const internal::Quat r =
+      internal::Mul(internal::Conj({a.w(), a.x(), a.y(), a.z()}), {b.w(), b.x(), b.y(), b.z()});
   const double s = std::sqrt(r.x * r.x + r.y * r.y + r.z * r.z);
   return 2 * std::atan2(s, std::fabs(r.w));
 }

@@ -31,8 +31,8 @@ absl::StatusOr<RotationMatrix> FromRowMajorArray(const std::array<double, 9>& m,
         "to take the nearest rotation)",
         check.value, kOrthonormalTolerance));
   } else if (check.verdict == MatrixCheck::kReflection) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "matrix has det %g < 0: a reflection, not a rotation", check.value));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("matrix has det %g < 0: a reflection, not a rotation", check.value));
   } else {
     q = internal::MatrixToQuat(m.data());
   }

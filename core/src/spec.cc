@@ -27,13 +27,13 @@ absl::Status Misplaced(const OptionInfo& o, Representation r) {
 
 absl::Status SequenceMisplaced(absl::string_view word, Representation r) {
   if (InfoOf(r).sequence == SequenceRule::kFixedZyx) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "option '", word, "' does not apply to ", RepresentationName(r),
-        ", which is always intrinsic ZYX; use euler:", word, " for that sequence"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("option '", word, "' does not apply to ", RepresentationName(r),
+                     ", which is always intrinsic ZYX; use euler:", word, " for that sequence"));
   }
-  return absl::InvalidArgumentError(absl::StrCat(
-      "option '", word, "' is an Euler sequence, which ", RepresentationName(r),
-      " does not take; euler:", word, " does"));
+  return absl::InvalidArgumentError(absl::StrCat("option '", word, "' is an Euler sequence, which ",
+                                                 RepresentationName(r),
+                                                 " does not take; euler:", word, " does"));
 }
 
 absl::Status SequenceMissing() {
@@ -98,8 +98,7 @@ class Builder {
   absl::Status Apply(const OptionInfo& o) {
     if (!OptionApplies(o, spec_.representation)) return Misplaced(o, spec_.representation);
     const OptionInfo*& given = given_[static_cast<int>(o.group)];
-    ORIENT_RETURN_IF_ERROR(Once(given == nullptr ? "" : given->word, o.word,
-                                InfoOf(o.group).what));
+    ORIENT_RETURN_IF_ERROR(Once(given == nullptr ? "" : given->word, o.word, InfoOf(o.group).what));
     given = &o;
     Set(o, spec_);
     return absl::OkStatus();
@@ -154,9 +153,8 @@ absl::Status ApplyWord(absl::string_view word, Builder& b) {
     if (seq.ok()) return b.SetSequence(*seq, word);
   }
   return absl::InvalidArgumentError(absl::StrCat("unknown option '", word, "' for ",
-                                                 RepresentationName(r), " (",
-                                                 RepresentationName(r), " takes ",
-                                                 AcceptedWords(r), ")"));
+                                                 RepresentationName(r), " (", RepresentationName(r),
+                                                 " takes ", AcceptedWords(r), ")"));
 }
 
 absl::Status ApplySequenceFields(const SpecFields& f, Builder& b) {
@@ -171,10 +169,10 @@ absl::Status ApplySequenceFields(const SpecFields& f, Builder& b) {
   }
   if (!f.euler_axes || !f.euler_kind) {
     return InField(f.euler_axes ? "euler_kind" : "euler_axes",
-                   absl::InvalidArgumentError(absl::StrCat(
-                       "not set, but ", f.euler_axes ? "euler_axes" : "euler_kind",
-                       " is: a sequence needs both (e.g. ZYX and intrinsic, the text "
-                       "'euler:ZYX')")));
+                   absl::InvalidArgumentError(
+                       absl::StrCat("not set, but ", f.euler_axes ? "euler_axes" : "euler_kind",
+                                    " is: a sequence needs both (e.g. ZYX and intrinsic, the text "
+                                    "'euler:ZYX')")));
   }
   const std::array<Axis, 3>& a = *f.euler_axes;
   absl::StatusOr<EulerSequence> seq =
@@ -189,10 +187,9 @@ template <typename Enum>
 absl::Status ApplyField(OptionGroup group, const std::optional<Enum>& value, Builder& b) {
   if (!value) return absl::OkStatus();
   const OptionInfo* o = FindOption(group, static_cast<uint8_t>(*value));
-  absl::Status s =
-      o == nullptr
-          ? absl::InvalidArgumentError(absl::StrCat(static_cast<int>(*value), " is not a known value"))
-          : b.Apply(*o);
+  absl::Status s = o == nullptr ? absl::InvalidArgumentError(absl::StrCat(static_cast<int>(*value),
+                                                                          " is not a known value"))
+                                : b.Apply(*o);
   return s.ok() ? s : InField(InfoOf(group).field, s);
 }
 
@@ -204,8 +201,7 @@ absl::Status ApplyFlag(OptionGroup group, bool given, Builder& b) {
 
 absl::StatusOr<std::optional<Frame>> FrameFromFields(const SpecFields& f) {
   if (f.preset && f.triads) {
-    return InField("preset",
-                   absl::InvalidArgumentError("set, and so are triads: give one frame"));
+    return InField("preset", absl::InvalidArgumentError("set, and so are triads: give one frame"));
   }
   if (f.preset) {
     absl::StatusOr<Frame> frame = Frame::FromPreset(*f.preset);
@@ -233,8 +229,7 @@ bool KnownRepresentation(Representation r) {
 int ValueCount(const Spec& spec) { return InfoOf(spec.representation).value_count; }
 
 std::vector<std::string> ValueNames(const Spec& spec) {
-  std::vector<std::string> names =
-      absl::StrSplit(InfoOf(spec.representation).value_names, ' ');
+  std::vector<std::string> names = absl::StrSplit(InfoOf(spec.representation).value_names, ' ');
   if (spec.quaternion_order == QuaternionOrder::kXyzw) {
     std::rotate(names.begin(), names.begin() + 1, names.end());  // w x y z → x y z w
   }
@@ -266,8 +261,7 @@ absl::StatusOr<Spec> ParseSpec(absl::string_view text) {
   const std::optional<Representation> r = RepresentationFromName(words[0]);
   if (!r) {
     return fail(absl::InvalidArgumentError(absl::StrCat(
-        "unknown representation '", words[0], "' (expected one of ", RepresentationNames(),
-        ")")));
+        "unknown representation '", words[0], "' (expected one of ", RepresentationNames(), ")")));
   }
   Builder b(*r);
   for (size_t i = 1; i < words.size(); ++i) {
@@ -319,8 +313,7 @@ std::string FormatSpec(const Spec& spec) {
 absl::Status ValidateSpec(const Spec& spec) {
   const Representation r = spec.representation;
   if (!KnownRepresentation(r)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("unknown representation ", static_cast<int>(r)));
+    return absl::InvalidArgumentError(absl::StrCat("unknown representation ", static_cast<int>(r)));
   }
   if (spec.sequence && InfoOf(r).sequence != SequenceRule::kRequired) {
     return SequenceMisplaced(spec.sequence->ToString(), r);
@@ -332,8 +325,8 @@ absl::Status ValidateSpec(const Spec& spec) {
       {OptionGroup::kMatrixOrder, static_cast<uint8_t>(spec.matrix_order)}};
   for (const auto& [group, value] : enums) {
     if (FindOption(group, value) == nullptr) {
-      return absl::InvalidArgumentError(absl::StrCat(InfoOf(group).field, " ", int{value},
-                                                     " is not a known value"));
+      return absl::InvalidArgumentError(
+          absl::StrCat(InfoOf(group).field, " ", int{value}, " is not a known value"));
     }
   }
   for (const OptionInfo& o : OptionCatalog()) {

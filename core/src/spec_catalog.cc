@@ -45,8 +45,8 @@ constexpr OptionGroupInfo kGroups[] = {
      Bit(Representation::kQuaternion), "quat only"},
     {OptionGroup::kMatrixOrder, "matrix order", "matrix_order", Bit(Representation::kMatrix),
      "matrix only"},
-    {OptionGroup::kOrthonormalize, "orthonormalize", "orthonormalize",
-     Bit(Representation::kMatrix), "matrix only"},
+    {OptionGroup::kOrthonormalize, "orthonormalize", "orthonormalize", Bit(Representation::kMatrix),
+     "matrix only"},
     {OptionGroup::kPassive, "passive", "passive", kAllReprs, ""},
 };
 
@@ -72,9 +72,14 @@ constexpr OptionInfo kOptions[] = {
 };
 
 constexpr Representation kAll[] = {
-    Representation::kQuaternion, Representation::kEuler,     Representation::kYpr,
-    Representation::kRpy,        Representation::kMatrix,    Representation::kAxisAngle,
-    Representation::kRotationVector, Representation::kMrp,
+    Representation::kQuaternion,
+    Representation::kEuler,
+    Representation::kYpr,
+    Representation::kRpy,
+    Representation::kMatrix,
+    Representation::kAxisAngle,
+    Representation::kRotationVector,
+    Representation::kMrp,
 };
 
 // The tables are indexed by the enums: a row out of place is a build error.
@@ -105,9 +110,7 @@ constexpr char kSpecSyntax[] =
 
 absl::Span<const RepresentationInfo> RepresentationCatalog() { return kRepresentations; }
 
-const RepresentationInfo& InfoOf(Representation r) {
-  return kRepresentations[static_cast<int>(r)];
-}
+const RepresentationInfo& InfoOf(Representation r) { return kRepresentations[static_cast<int>(r)]; }
 
 absl::Span<const OptionInfo> OptionCatalog() { return kOptions; }
 

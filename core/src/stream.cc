@@ -41,8 +41,8 @@ class VectorSink final : public OutputSink {
 
 absl::Status ValidateStreamOptions(const StreamOptions& o) {
   if (!(o.resample_hz >= 0) || o.resample_hz > 1e9) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "resample_hz: %g is not 0 (off) or a rate in (0, 1e9] Hz", o.resample_hz));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("resample_hz: %g is not 0 (off) or a rate in (0, 1e9] Hz", o.resample_hz));
   }
   if (o.max_gap_ns < 0) {
     return absl::InvalidArgumentError(
@@ -61,9 +61,7 @@ void StreamOutput::Clear() {
 }
 
 StreamConverter::StreamConverter(Converter converter, StreamOptions options)
-    : converter_(std::move(converter)),
-      options_(options),
-      continuity_(converter_.to()) {}
+    : converter_(std::move(converter)), options_(options), continuity_(converter_.to()) {}
 
 absl::StatusOr<StreamConverter> StreamConverter::Create(Converter converter,
                                                         StreamOptions options) {
@@ -84,8 +82,8 @@ int64_t StreamConverter::GridTime(int64_t k) const {
 }
 
 int64_t StreamConverter::FirstGridIndexAtOrAfter(int64_t t) const {
-  int64_t k = static_cast<int64_t>(
-      std::ceil(static_cast<long double>(t) * options_.resample_hz / 1e9L));
+  int64_t k =
+      static_cast<int64_t>(std::ceil(static_cast<long double>(t) * options_.resample_hz / 1e9L));
   while (GridTime(k) < t) ++k;
   while (GridTime(k - 1) >= t) --k;
   return k;
@@ -102,8 +100,8 @@ void StreamConverter::FinishOutput(double* value, const SampleStatus& status,
 }
 
 absl::Status StreamConverter::Process(absl::Span<const double> values,
-                                      absl::Span<const int64_t> timestamps_ns,
-                                      OutputSink* sink, BatchReport* report) {
+                                      absl::Span<const int64_t> timestamps_ns, OutputSink* sink,
+                                      BatchReport* report) {
   ORIENT_ASSIGN_OR_RETURN(const size_t n,
                           converter_.CheckBatch(values.size(), timestamps_ns.size()));
   const bool resampling = options_.resample_hz > 0;
@@ -126,8 +124,7 @@ absl::Status StreamConverter::Process(absl::Span<const double> values,
 }
 
 absl::Status StreamConverter::Process(absl::Span<const double> values,
-                                      absl::Span<const int64_t> timestamps_ns,
-                                      StreamOutput* out) {
+                                      absl::Span<const int64_t> timestamps_ns, StreamOutput* out) {
   VectorSink sink(out);
   BatchReport report;
   report.input_status = std::move(out->input_status);
@@ -185,8 +182,8 @@ void StreamConverter::ConvertInPlace(absl::Span<const double> values,
 // Through quaternions: each good input sample completes the grid points before it, by slerp
 // from the previous good sample (the anchor); the grid points are then encoded into the sink.
 void StreamConverter::Resample(absl::Span<const double> values,
-                               absl::Span<const int64_t> timestamps_ns, size_t n,
-                               OutputSink* sink, BatchReport* report) {
+                               absl::Span<const int64_t> timestamps_ns, size_t n, OutputSink* sink,
+                               BatchReport* report) {
   SampleStatus* status = report->input_status.data();
   ConversionSummary& counts = report->counts;
   quats_.resize(4 * n);
@@ -207,8 +204,8 @@ void StreamConverter::Resample(absl::Span<const double> values,
       continue;
     }
     const double* q = &quats_[4 * i];
-    const bool gap = has_last_time_ && options_.max_gap_ns > 0 &&
-                     t - last_time_ns_ > options_.max_gap_ns;
+    const bool gap =
+        has_last_time_ && options_.max_gap_ns > 0 && t - last_time_ns_ > options_.max_gap_ns;
     const int64_t first_at_t = FirstGridIndexAtOrAfter(t);
     if (!has_next_k_) {
       next_k_ = first_at_t;
@@ -216,8 +213,8 @@ void StreamConverter::Resample(absl::Span<const double> values,
     }
     const int64_t inside = first_at_t - next_k_;  // grid points strictly before t
     if (has_anchor_ && !gap && inside <= kMaxGridPointsPerInterval) {
-      const Quaternion a = Quaternion::FromUnitWxyzUnchecked(anchor_q_[0], anchor_q_[1],
-                                                             anchor_q_[2], anchor_q_[3]);
+      const Quaternion a =
+          Quaternion::FromUnitWxyzUnchecked(anchor_q_[0], anchor_q_[1], anchor_q_[2], anchor_q_[3]);
       const Quaternion b = Quaternion::FromUnitWxyzUnchecked(q[0], q[1], q[2], q[3]);
       const double span = static_cast<double>(t - anchor_ns_);
       for (; next_k_ < first_at_t; ++next_k_) {

@@ -18,9 +18,9 @@ absl::Status ConvertCall(const v1::ConvertRequest& request, const ServiceOptions
   // One per thread, its statuses' capacity kept from call to call.
   thread_local BatchReport report;
   ResultWriter sink(response->mutable_result());
-  ORIENT_RETURN_IF_ERROR(WithPath("batch", converter.Convert(Values(request.batch()),
-                                                             Timestamps(request.batch()),
-                                                             &sink, &report)));
+  ORIENT_RETURN_IF_ERROR(WithPath(
+      "batch",
+      converter.Convert(Values(request.batch()), Timestamps(request.batch()), &sink, &report)));
   FinishResult(converter, report, response->mutable_result());
   ORIENT_RETURN_IF_ERROR(CheckResultSize(response->result(), options));
   *response->mutable_conversion() = entry->info;

@@ -120,8 +120,8 @@ std::optional<grpc::Status> ConvertStreamReactor::ContinueLocked() {
     if (ready_count_ > 1) options.set_buffer_hint();
     StartWrite(ready_[ready_head_], options);
   }
-  if (!reading_ && !converting_ && !read_closed_ && !stopped_ && !cancelled_ &&
-      !end_.has_value() && !free_.empty()) {
+  if (!reading_ && !converting_ && !read_closed_ && !stopped_ && !cancelled_ && !end_.has_value() &&
+      !free_.empty()) {
     reading_ = true;
     StartRead(&request_);
   }
@@ -221,9 +221,8 @@ void ConvertStreamReactor::OnDone() {
   {
     absl::MutexLock lock(&mu_);
     const grpc::Status& end = end_.has_value() ? *end_ : grpc::Status::OK;
-    const absl::StatusCode code = cancelled_
-                                      ? absl::StatusCode::kCancelled
-                                      : static_cast<absl::StatusCode>(end.error_code());
+    const absl::StatusCode code =
+        cancelled_ ? absl::StatusCode::kCancelled : static_cast<absl::StatusCode>(end.error_code());
     if (!session_.started()) {
       LogEvent("stream_start")
           .Add("stream", id_)

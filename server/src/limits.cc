@@ -1,12 +1,11 @@
 #include "orient/server/limits.h"
 
+#include <grpcpp/resource_quota.h>
 #include <sys/resource.h>
 
 #include <cerrno>
 #include <climits>
 #include <cstring>
-
-#include <grpcpp/resource_quota.h>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -30,8 +29,8 @@ absl::Status Positive(absl::Duration d, const char* flag) {
 
 absl::Status ValidateLimits(const ServerLimits& l) {
   if (l.max_memory_bytes < (int64_t{16} << 20)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "--max_memory_bytes=", l.max_memory_bytes, " must be at least 16 MiB (16777216)"));
+    return absl::InvalidArgumentError(absl::StrCat("--max_memory_bytes=", l.max_memory_bytes,
+                                                   " must be at least 16 MiB (16777216)"));
   }
   if (l.max_threads < 4) {
     return absl::InvalidArgumentError(
@@ -42,8 +41,8 @@ absl::Status ValidateLimits(const ServerLimits& l) {
         "--max_streams_per_connection=", l.max_streams_per_connection, " must be at least 1"));
   }
   if (l.max_metadata_bytes < 1024) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "--max_metadata_bytes=", l.max_metadata_bytes, " must be at least 1024"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("--max_metadata_bytes=", l.max_metadata_bytes, " must be at least 1024"));
   }
   if (l.max_ping_strikes < 0) {
     return absl::InvalidArgumentError(
@@ -76,8 +75,8 @@ std::string RaiseOpenFileLimit(int open_files) {
   if (want > lim.rlim_max) want = lim.rlim_max;
   lim.rlim_cur = want;
   if (setrlimit(RLIMIT_NOFILE, &lim) != 0) {
-    return absl::StrCat("open files: cannot set the soft limit to ", want, " (hard ",
-                        lim.rlim_max, "): ", std::strerror(errno), "; it stays ", was);
+    return absl::StrCat("open files: cannot set the soft limit to ", want, " (hard ", lim.rlim_max,
+                        "): ", std::strerror(errno), "; it stays ", was);
   }
   return absl::StrCat("open files: soft limit ", was, " -> ", want, " (hard ", lim.rlim_max,
                       open_files > 0 ? ", --open_files)" : ")");
@@ -98,8 +97,7 @@ void ApplyLimits(const ServerLimits& l, grpc::ServerBuilder* builder) {
   builder->AddChannelArgument(GRPC_ARG_SERVER_HANDSHAKE_TIMEOUT_MS, Ms(l.handshake_timeout));
   builder->AddChannelArgument(GRPC_ARG_MAX_CONNECTION_IDLE_MS, Ms(l.max_connection_idle));
   builder->AddChannelArgument(GRPC_ARG_MAX_CONNECTION_AGE_MS, Ms(l.max_connection_age));
-  builder->AddChannelArgument(GRPC_ARG_MAX_CONNECTION_AGE_GRACE_MS,
-                              Ms(l.max_connection_age_grace));
+  builder->AddChannelArgument(GRPC_ARG_MAX_CONNECTION_AGE_GRACE_MS, Ms(l.max_connection_age_grace));
   builder->AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
 }
 
@@ -113,8 +111,7 @@ std::string LimitsText(const ServerLimits& l) {
       absl::FormatDuration(l.keepalive_time), absl::FormatDuration(l.keepalive_timeout),
       absl::FormatDuration(l.min_client_ping_interval), l.max_ping_strikes,
       absl::FormatDuration(l.handshake_timeout), absl::FormatDuration(l.max_connection_idle),
-      absl::FormatDuration(l.max_connection_age),
-      absl::FormatDuration(l.max_connection_age_grace));
+      absl::FormatDuration(l.max_connection_age), absl::FormatDuration(l.max_connection_age_grace));
 }
 
 }  // namespace orient::server

@@ -19,8 +19,9 @@ ABSL_FLAG(int64_t, max_memory_bytes, kDefaults.max_memory_bytes,
           "grpc::ResourceQuota memory: what gRPC's buffers may use before it pushes back.");
 ABSL_FLAG(int, max_threads, kDefaults.max_threads,
           "grpc::ResourceQuota threads: the most threads of gRPC's synchronous services.");
-ABSL_FLAG(int, max_streams_per_connection, kDefaults.max_streams_per_connection,
-          "HTTP/2 streams (calls) open at once on one connection (GRPC_ARG_MAX_CONCURRENT_STREAMS).");
+ABSL_FLAG(
+    int, max_streams_per_connection, kDefaults.max_streams_per_connection,
+    "HTTP/2 streams (calls) open at once on one connection (GRPC_ARG_MAX_CONCURRENT_STREAMS).");
 ABSL_FLAG(int, max_metadata_bytes, kDefaults.max_metadata_bytes,
           "Bytes of headers and metadata one call may carry (GRPC_ARG_MAX_METADATA_SIZE).");
 ABSL_FLAG(absl::Duration, keepalive_time, kDefaults.keepalive_time,

@@ -144,8 +144,7 @@ void ListenerWatch::Loop() {
       case ProbeResult::kNoAnswer:
       case ProbeResult::kRefused:
         ++failed;
-        Log("listener check: %s:%d failed (%d of %d): %s", host_, port_, failed, failures_,
-            detail);
+        Log("listener check: %s:%d failed (%d of %d): %s", host_, port_, failed, failures_, detail);
         if (failed >= failures_) {
           Log("FATAL: the listening socket on %s:%d no longer accepts connections (gRPC "
               "1.51 stops accepting after accept() fails, e.g. with EMFILE: CVE-2023-4785); "

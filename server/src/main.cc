@@ -13,6 +13,9 @@
 // accepted; open streams go on being answered until their clients close them or
 // --shutdown_grace passes; then each remaining stream answers what it has read and ends with
 // UNAVAILABLE, and orientd exits 0. A second signal exits at once (status 1).
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/grpcpp.h>
+#include <grpcpp/health_check_service_interface.h>
 #include <pthread.h>
 #include <signal.h>
 
@@ -24,10 +27,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <grpcpp/ext/proto_server_reflection_plugin.h>
-#include <grpcpp/grpcpp.h>
-#include <grpcpp/health_check_service_interface.h>
 
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
@@ -176,8 +175,8 @@ absl::StatusOr<OrientdConfig> ConfigFromFlags() {
   }
   c.worker_threads = absl::GetFlag(FLAGS_worker_threads);
   if (c.worker_threads < 0) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "--worker_threads=", c.worker_threads, " must be 0 (one per CPU) or more"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("--worker_threads=", c.worker_threads, " must be 0 (one per CPU) or more"));
   }
   if (c.worker_threads == 0) c.worker_threads = std::max(1u, std::thread::hardware_concurrency());
   c.limits = orient::server::LimitsFromFlags();
@@ -207,8 +206,9 @@ void LogConfigWarnings(const OrientdConfig& config) {
   if (static_cast<int64_t>(config.options.max_batch) * (9 * 8 + 1) >
       config.options.max_message_bytes) {
     LogEvent("config_warning", LogLevel::kWarning)
-        .Add("msg", "a full batch of matrices would exceed --max_message_bytes; such batches "
-                    "get RESOURCE_EXHAUSTED")
+        .Add("msg",
+             "a full batch of matrices would exceed --max_message_bytes; such batches "
+             "get RESOURCE_EXHAUSTED")
         .Add("max_batch", config.options.max_batch)
         .Add("max_message_bytes", config.options.max_message_bytes)
         .Log();
@@ -325,9 +325,8 @@ void ShutDown(const OrientdConfig& config, int sig, const sigset_t& signals,
   // Stops accepting calls and waits for those in flight; past the hard deadline it cancels
   // them (a backstop: the streams are ended cleanly below before that).
   grpc::Server* server = serving->server.get();
-  std::thread shutdown([server, grace_end] {
-    server->Shutdown(absl::ToChronoTime(grace_end + absl::Seconds(5)));
-  });
+  std::thread shutdown(
+      [server, grace_end] { server->Shutdown(absl::ToChronoTime(grace_end + absl::Seconds(5))); });
   if (!service->WaitForStreams(grace_end)) {
     const int n = service->StopStreams(absl::StatusCode::kUnavailable,
                                        "orientd is shutting down; every request read was "

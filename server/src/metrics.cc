@@ -1,17 +1,16 @@
 #include "orient/server/metrics.h"
 
 #include <arpa/inet.h>
-
-#include <algorithm>
-#include <exception>
-#include <utility>
-#include <vector>
-
 #include <prometheus/counter.h>
 #include <prometheus/exposer.h>
 #include <prometheus/gauge.h>
 #include <prometheus/histogram.h>
 #include <prometheus/registry.h>
+
+#include <algorithm>
+#include <exception>
+#include <utility>
+#include <vector>
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
@@ -25,15 +24,15 @@ constexpr Rpc kRpcs[kRpcCount] = {Rpc::kConvert, Rpc::kConvertStream, Rpc::kDesc
 // others on a busy one).
 const prometheus::Histogram::BucketBoundaries& LatencyBuckets() {
   static const auto* const kBuckets = new prometheus::Histogram::BucketBoundaries{
-      0.00005, 0.0001, 0.00025, 0.0005, 0.001, 0.0025, 0.005, 0.01,
-      0.025,   0.05,   0.1,     0.25,   0.5,   1,      2.5,    5,     10};
+      0.00005, 0.0001, 0.00025, 0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025,
+      0.05,    0.1,    0.25,    0.5,    1,     2.5,    5,     10};
   return *kBuckets;
 }
 
 // Samples per batch, powers of 4 up to the default --max_batch (65536).
 const prometheus::Histogram::BucketBoundaries& BatchBuckets() {
-  static const auto* const kBuckets = new prometheus::Histogram::BucketBoundaries{
-      1, 4, 16, 64, 256, 1024, 4096, 16384, 65536};
+  static const auto* const kBuckets =
+      new prometheus::Histogram::BucketBoundaries{1, 4, 16, 64, 256, 1024, 4096, 16384, 65536};
   return *kBuckets;
 }
 
@@ -61,8 +60,9 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
                .Register(*registry_);
   auto& samples = prometheus::BuildCounter()
                       .Name("orient_samples_total")
-                      .Help("Input samples in accepted batches, rejected samples included, by "
-                            "method.")
+                      .Help(
+                          "Input samples in accepted batches, rejected samples included, by "
+                          "method.")
                       .Register(*registry_);
   auto& sample_errors = prometheus::BuildCounter()
                             .Name("orient_sample_errors_total")
@@ -74,13 +74,15 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
                             .Register(*registry_);
   auto& rpc_duration = prometheus::BuildHistogram()
                            .Name("orient_rpc_duration_seconds")
-                           .Help("Unary RPC latency in the server, from the call's arrival to "
-                                 "its status, by method.")
+                           .Help(
+                               "Unary RPC latency in the server, from the call's arrival to "
+                               "its status, by method.")
                            .Register(*registry_);
   auto& message_duration = prometheus::BuildHistogram()
                                .Name("orient_stream_message_duration_seconds")
-                               .Help("ConvertStream latency per request message in the server, "
-                                     "from its read to its response being ready to send.")
+                               .Help(
+                                   "ConvertStream latency per request message in the server, "
+                                   "from its read to its response being ready to send.")
                                .Register(*registry_);
   auto& active = prometheus::BuildGauge()
                      .Name("orient_active_streams")

@@ -62,8 +62,9 @@ OrientService::OrientService(const ServiceOptions& options, int worker_threads)
         std::max(absl::Milliseconds(50), std::min(absl::Seconds(1), timeout / 4));
     while (!stop_idle_sweep_.WaitForNotificationWithTimeout(every)) {
       const int ended = streams_.EndIdle(absl::Now(), timeout);
-      if (ended > 0) Log("ended %d idle stream(s) (--stream_idle_timeout=%s)", ended,
-                         absl::FormatDuration(timeout));
+      if (ended > 0)
+        Log("ended %d idle stream(s) (--stream_idle_timeout=%s)", ended,
+            absl::FormatDuration(timeout));
     }
   });
 }
@@ -80,8 +81,8 @@ absl::Status OrientService::Authenticate(grpc::CallbackServerContext* context) c
   return status;
 }
 
-grpc::ServerUnaryReactor* OrientService::RefusedUnary(grpc::CallbackServerContext* context,
-                                                      Rpc rpc, absl::Time start) {
+grpc::ServerUnaryReactor* OrientService::RefusedUnary(grpc::CallbackServerContext* context, Rpc rpc,
+                                                      absl::Time start) {
   absl::Status auth = Authenticate(context);
   if (auth.ok()) return nullptr;
   metrics_.RecordRpcEnd(rpc, auth.code(), absl::Now() - start);
@@ -121,8 +122,7 @@ OrientService::ConvertStream(grpc::CallbackServerContext* context) {
     return new RejectedStream(ToGrpcStatus(auth));  // deletes itself in OnDone
   }
   // Deletes itself in OnDone.
-  return new ConvertStreamReactor(context, options_,
-                                  {&workers_, &streams_, &metrics_, &cache_});
+  return new ConvertStreamReactor(context, options_, {&workers_, &streams_, &metrics_, &cache_});
 }
 
 grpc::ServerUnaryReactor* OrientService::Describe(grpc::CallbackServerContext* context,

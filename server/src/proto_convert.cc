@@ -109,8 +109,8 @@ absl::Status WithPath(absl::string_view path, const absl::Status& status) {
 
 absl::StatusOr<SpecFields> FieldsFromProto(const v1::StructuredSpec& s) {
   SpecFields f;
-  ORIENT_RETURN_IF_ERROR(Decode(kRepresentations, s.representation(), "representation",
-                                &f.representation));
+  ORIENT_RETURN_IF_ERROR(
+      Decode(kRepresentations, s.representation(), "representation", &f.representation));
   if (s.euler_axes() != v1::EULER_AXES_UNSPECIFIED) {
     bool known = false;
     for (const AxesRow& row : kAxes) {
@@ -120,16 +120,15 @@ absl::StatusOr<SpecFields> FieldsFromProto(const v1::StructuredSpec& s) {
       }
     }
     if (!known) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "euler_axes: ", static_cast<int>(s.euler_axes()), " is not a known value"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("euler_axes: ", static_cast<int>(s.euler_axes()), " is not a known value"));
     }
   }
   ORIENT_RETURN_IF_ERROR(Decode(kEulerKinds, s.euler_kind(), "euler_kind", &f.euler_kind));
   ORIENT_RETURN_IF_ERROR(Decode(kUnits, s.unit(), "unit", &f.unit));
   ORIENT_RETURN_IF_ERROR(
       Decode(kQuaternionOrders, s.quaternion_order(), "quaternion_order", &f.quaternion_order));
-  ORIENT_RETURN_IF_ERROR(
-      Decode(kMatrixOrders, s.matrix_order(), "matrix_order", &f.matrix_order));
+  ORIENT_RETURN_IF_ERROR(Decode(kMatrixOrders, s.matrix_order(), "matrix_order", &f.matrix_order));
   f.orthonormalize = s.orthonormalize();
   f.passive = s.passive();
   switch (s.frame_case()) {
@@ -170,8 +169,8 @@ absl::StatusOr<Spec> SpecFromProto(const v1::Spec& spec, absl::string_view field
     case v1::Spec::FORM_NOT_SET:
       break;
   }
-  return absl::InvalidArgumentError(absl::StrCat(
-      field, ": no spec: set text (e.g. \"quat\", \"ypr:deg@ned\") or structured"));
+  return absl::InvalidArgumentError(
+      absl::StrCat(field, ": no spec: set text (e.g. \"quat\", \"ypr:deg@ned\") or structured"));
 }
 
 void FillConversionInfo(const Converter& converter, v1::ConversionInfo* info) {
@@ -240,8 +239,7 @@ void FillStreamSummary(const ConversionSummary& from, v1::StreamSummary* summary
   summary->set_skipped_grid_points(from.skipped_grid_points);
 }
 
-void FillGaps(absl::Span<const Gap> from,
-              google::protobuf::RepeatedPtrField<v1::StreamGap>* gaps) {
+void FillGaps(absl::Span<const Gap> from, google::protobuf::RepeatedPtrField<v1::StreamGap>* gaps) {
   gaps->Clear();
   for (const Gap& g : from) {
     v1::StreamGap* wire = gaps->Add();
@@ -257,8 +255,8 @@ OutputSink::Buffers ResultWriter::Reserve(size_t outputs, int width, bool gimbal
   result_->Clear();  // keeps every repeated field's capacity
   result_->set_output_count(static_cast<uint32_t>(n));
   Buffers b;
-  b.values = absl::MakeSpan(SizeForOverwrite(result_->mutable_values(), n * width),
-                            outputs * width);
+  b.values =
+      absl::MakeSpan(SizeForOverwrite(result_->mutable_values(), n * width), outputs * width);
   if (gimbal_flags) {
     b.gimbal_lock = absl::MakeSpan(SizeForOverwrite(result_->mutable_gimbal_lock(), n), outputs);
   }
@@ -269,8 +267,7 @@ OutputSink::Buffers ResultWriter::Reserve(size_t outputs, int width, bool gimbal
   return b;
 }
 
-void FinishResult(const Converter& converter, const BatchReport& report,
-                  v1::BatchResult* result) {
+void FinishResult(const Converter& converter, const BatchReport& report, v1::BatchResult* result) {
   const size_t n = report.input_status.size();
   result->set_sample_count(static_cast<uint32_t>(n));
   if (report.counts.errors() == 0) return;  // most batches have none to list

@@ -1,13 +1,12 @@
 #include "orient/server/security.h"
 
 #include <arpa/inet.h>
+#include <grpcpp/security/server_credentials.h>
 #include <netinet/in.h>
 #include <sys/stat.h>
 
 #include <cstring>
 #include <utility>
-
-#include <grpcpp/security/server_credentials.h>
 
 #include "absl/status/status.h"
 #include "absl/strings/ascii.h"
@@ -27,14 +26,13 @@ absl::StatusOr<std::string> ReadPem(absl::string_view flag, const std::string& p
   absl::StatusOr<std::string> pem = ReadFlagFile(flag, path);
   if (!pem.ok()) return pem.status();
   // "-----BEGIN PRIVATE KEY-----", "-----BEGIN EC PRIVATE KEY-----", "-----BEGIN RSA ...".
-  const bool found = what == "CERTIFICATE"
-                         ? absl::StrContains(*pem, "-----BEGIN CERTIFICATE-----")
-                         : absl::StrContains(*pem, "-----BEGIN ") &&
-                               absl::StrContains(*pem, "PRIVATE KEY-----");
+  const bool found = what == "CERTIFICATE" ? absl::StrContains(*pem, "-----BEGIN CERTIFICATE-----")
+                                           : absl::StrContains(*pem, "-----BEGIN ") &&
+                                                 absl::StrContains(*pem, "PRIVATE KEY-----");
   if (!found) {
     return absl::InvalidArgumentError(absl::StrCat("--", flag, "=", path, ": not a PEM ",
-                                                   absl::AsciiStrToLower(what),
-                                                   " (no '-----BEGIN ", what, "-----' block)"));
+                                                   absl::AsciiStrToLower(what), " (no '-----BEGIN ",
+                                                   what, "-----' block)"));
   }
   return pem;
 }
@@ -72,8 +70,7 @@ absl::StatusOr<ServerSecurity> LoadServerSecurity(const SecurityFlags& flags) {
     pair.private_key = *std::move(private_key);
     options.pem_key_cert_pairs.push_back(std::move(pair));
     if (!flags.tls_client_ca.empty()) {
-      absl::StatusOr<std::string> ca = ReadPem("tls_client_ca", flags.tls_client_ca,
-                                               "CERTIFICATE");
+      absl::StatusOr<std::string> ca = ReadPem("tls_client_ca", flags.tls_client_ca, "CERTIFICATE");
       if (!ca.ok()) return ca.status();
       options.pem_root_certs = *std::move(ca);
       options.client_certificate_request =
@@ -126,10 +123,9 @@ void LogSecurity(absl::string_view listen, const SecurityFlags& flags,
       security.mutual_tls ? "mutual TLS (client certificates required and verified)"
       : security.tls      ? "TLS (no client certificates)"
                           : "plaintext (no TLS)",
-      security.tokens != nullptr
-          ? absl::StrCat("bearer token required (", security.tokens->size(),
-                         " accepted); health exempt")
-          : std::string("no token required"));
+      security.tokens != nullptr ? absl::StrCat("bearer token required (", security.tokens->size(),
+                                                " accepted); health exempt")
+                                 : std::string("no token required"));
   if (!security.tls && !IsLoopbackListenAddress(listen)) {
     Log("WARNING: ****************************************************************");
     Log("WARNING: PLAINTEXT on %s, which is NOT loopback: anyone on the network path can", listen);

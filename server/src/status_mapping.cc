@@ -11,8 +11,7 @@ static_assert(static_cast<int>(absl::StatusCode::kInvalidArgument) ==
               grpc::StatusCode::INVALID_ARGUMENT);
 static_assert(static_cast<int>(absl::StatusCode::kResourceExhausted) ==
               grpc::StatusCode::RESOURCE_EXHAUSTED);
-static_assert(static_cast<int>(absl::StatusCode::kUnavailable) ==
-              grpc::StatusCode::UNAVAILABLE);
+static_assert(static_cast<int>(absl::StatusCode::kUnavailable) == grpc::StatusCode::UNAVAILABLE);
 static_assert(static_cast<int>(absl::StatusCode::kUnauthenticated) ==
               grpc::StatusCode::UNAUTHENTICATED);
 

@@ -25,8 +25,7 @@ bool StreamRegistry::WaitUntilEmpty(absl::Time deadline) {
   absl::MutexLock lock(&mu_);
   mu_.AwaitWithDeadline(
       absl::Condition(
-          +[](absl::flat_hash_set<ConvertStreamReactor*>* open) { return open->empty(); },
-          &open_),
+          +[](absl::flat_hash_set<ConvertStreamReactor*>* open) { return open->empty(); }, &open_),
       deadline);
   return open_.empty();
 }

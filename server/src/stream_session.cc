@@ -42,9 +42,9 @@ absl::Status StreamSession::HandleSpecs(const v1::ConvertStreamRequest& req) {
   }
   if (!req.has_from() && !req.has_to()) return absl::OkStatus();
   // A side not given keeps the spec in force.
-  ORIENT_ASSIGN_OR_RETURN(std::shared_ptr<const ConverterCache::Entry> entry,
-                          cache_->Get(req.has_from() ? req.from() : from_,
-                                      req.has_to() ? req.to() : to_));
+  ORIENT_ASSIGN_OR_RETURN(
+      std::shared_ptr<const ConverterCache::Entry> entry,
+      cache_->Get(req.has_from() ? req.from() : from_, req.has_to() ? req.to() : to_));
   if (first) {
     ORIENT_ASSIGN_OR_RETURN(StreamConverter s,
                             StreamConverter::Create(entry->converter, stream_options_));
@@ -81,8 +81,8 @@ absl::Status StreamSession::Handle(const v1::ConvertStreamRequest& req,
   ResultWriter sink(result);
   ORIENT_RETURN_IF_ERROR(ForRequest(
       req.sequence(),
-      WithPath("batch", stream_->Process(Values(req.batch()), Timestamps(req.batch()), &sink,
-                                         &report_))));
+      WithPath("batch",
+               stream_->Process(Values(req.batch()), Timestamps(req.batch()), &sink, &report_))));
   FinishResult(converter, report_, result);
   FillGaps(report_.gaps, response->mutable_gaps());
   FillStreamSummary(stream_->summary(), response->mutable_summary());

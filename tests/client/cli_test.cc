@@ -12,10 +12,10 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
-#include "orient/core/convert.h"
-#include "orient/core/spec.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "orient/core/convert.h"
+#include "orient/core/spec.h"
 #include "tests/client/subprocess.h"
 
 namespace orient::client_testing {
@@ -660,8 +660,8 @@ TEST_F(CliTest, ResamplesOntoTheGridWithContinuousYaw) {
     times.push_back(t);
     absl::StrAppend(&in, t, ",", 170 + 100 * static_cast<double>(t) * 1e-9, ",0,0\n");
   }
-  ProcessResult r = Convert("ypr:deg", "ypr:deg", in,
-                            {"--time_column", "--resample_hz=20", "--continuous"});
+  ProcessResult r =
+      Convert("ypr:deg", "ypr:deg", in, {"--time_column", "--resample_hz=20", "--continuous"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::vector<std::string> lines = absl::StrSplit(r.out, '\n', absl::SkipEmpty());
   ASSERT_FALSE(lines.empty());
@@ -681,8 +681,8 @@ TEST_F(CliTest, ResamplesOntoTheGridWithContinuousYaw) {
 
 TEST_F(CliTest, GapsAndOutOfOrderTimesAreReported) {
   const std::string in = "0,1,0,0,0\n10,1,0,0,0\n5,1,0,0,0\n500,1,0,0,0\n";
-  ProcessResult r = Convert("quat", "quat", in,
-                            {"--time_column", "--time_unit=ms", "--max_gap=0.1", "--on_error=skip"});
+  ProcessResult r = Convert(
+      "quat", "quat", in, {"--time_column", "--time_unit=ms", "--max_gap=0.1", "--on_error=skip"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.out, "0,1,0,0,0\n10,1,0,0,0\n500,1,0,0,0\n");
   EXPECT_THAT(r.err, HasSubstr("<stdin>:3: timestamp is 5000000 ns before the previous"));
@@ -693,8 +693,8 @@ TEST_F(CliTest, GapsAndOutOfOrderTimesAreReported) {
 
 TEST_F(CliTest, StreamFlagsNeedATimeColumn) {
   // Any value given, even one the server would refuse: the layout rule comes first.
-  for (const char* flag : {"--resample_hz=10", "--resample_hz=-1", "--max_gap=0.5",
-                           "--max_gap=-1", "--time_unit=ms"}) {
+  for (const char* flag : {"--resample_hz=10", "--resample_hz=-1", "--max_gap=0.5", "--max_gap=-1",
+                           "--time_unit=ms"}) {
     ProcessResult r = Convert("quat", "quat", "1,0,0,0\n", {flag});
     EXPECT_EQ(r.exit_code, 2) << flag;
     EXPECT_THAT(r.err, HasSubstr("--resample_hz, --max_gap and --time_unit need --time_column"))
@@ -770,9 +770,9 @@ TEST_F(CliTest, ResamplingStoppedAtABadRowWritesTheGridRowsBeforeIt) {
   for (int i = 0; i < 100; ++i) {
     absl::StrAppend(&in, i * 10, ",", i == 50 ? std::string("nan") : absl::StrCat(i), ",0,0\n");
   }
-  ProcessResult r = Convert("ypr:deg", "ypr:deg", in,
-                            {"--time_column", "--time_unit=ms", "--resample_hz=20",
-                             "--batch_size=7"});
+  ProcessResult r =
+      Convert("ypr:deg", "ypr:deg", in,
+              {"--time_column", "--time_unit=ms", "--resample_hz=20", "--batch_size=7"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.err, HasSubstr("<stdin>:51: value 0 (yaw) is nan"));
   EXPECT_THAT(r.err, HasSubstr("stopped at the bad row on line 51 after writing 10 rows"));
@@ -798,8 +798,8 @@ TEST_F(CliTest, GimbalNotesListTheFirstTenLines) {
 }
 
 TEST_F(CliTest, OutputThatCannotBeWrittenFails) {
-  ProcessResult r = Cli({"convert", "--from=quat", "--to=quat", "--output=/dev/full"},
-                        "1,0,0,0\n2,0,0,0\n");
+  ProcessResult r =
+      Cli({"convert", "--from=quat", "--to=quat", "--output=/dev/full"}, "1,0,0,0\n2,0,0,0\n");
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_THAT(r.err, HasSubstr("orient convert: writing the output failed after 2 rows"));
 }

@@ -3,10 +3,10 @@
 #include <memory>
 #include <string>
 
-#include "orient/client/orient_client.h"
-#include "orient/client/status.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "orient/client/orient_client.h"
+#include "orient/client/status.h"
 #include "tests/client/subprocess.h"
 #include "tests/testing/matchers.h"
 

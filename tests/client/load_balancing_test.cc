@@ -23,9 +23,9 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
-#include "orient/client/orient_client.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "orient/client/orient_client.h"
 #include "tests/client/subprocess.h"
 #include "tests/testing/matchers.h"
 
@@ -59,8 +59,7 @@ absl::StatusOr<std::map<std::string, double>> Scrape(const std::string& address)
     close(fd);
     return absl::UnavailableError(absl::StrCat("cannot connect to ", address));
   }
-  const std::string request =
-      absl::StrCat("GET /metrics HTTP/1.0\r\nHost: ", address, "\r\n\r\n");
+  const std::string request = absl::StrCat("GET /metrics HTTP/1.0\r\nHost: ", address, "\r\n\r\n");
   if (write(fd, request.data(), request.size()) != static_cast<ssize_t>(request.size())) {
     close(fd);
     return absl::UnavailableError("write failed");
@@ -124,9 +123,8 @@ class LoadBalancingTest : public ::testing::Test {
     for (int i = 0; i < kServers; ++i) {
       // --shutdown_delay: on SIGTERM, NOT_SERVING for 3 s before calls are refused, so that
       // round_robin (which watches health) has moved away, even on a slow machine.
-      absl::StatusOr<std::unique_ptr<Orientd>> s =
-          Orientd::Start(
-              {"--metrics_listen=127.0.0.1:0", "--shutdown_delay=3s", "--shutdown_grace=5s"});
+      absl::StatusOr<std::unique_ptr<Orientd>> s = Orientd::Start(
+          {"--metrics_listen=127.0.0.1:0", "--shutdown_delay=3s", "--shutdown_grace=5s"});
       ASSERT_TRUE(s.ok()) << s.status();
       ASSERT_FALSE((*s)->metrics_address().empty());
       addresses.push_back((*s)->address());

@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
-#include "orient/client/orient_client.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "orient/client/orient_client.h"
 #include "orient/v1/orient_service.grpc.pb.h"
 #include "tests/client/subprocess.h"
 #include "tests/testing/matchers.h"

@@ -50,8 +50,8 @@ TEST(ParseTime, RejectsWhatIsNotAnExactTime) {
 }
 
 TEST(FormatTime, RoundTripsTheShortestDecimal) {
-  for (TimeUnit unit : {TimeUnit::kNanoseconds, TimeUnit::kMicroseconds,
-                        TimeUnit::kMilliseconds, TimeUnit::kSeconds}) {
+  for (TimeUnit unit : {TimeUnit::kNanoseconds, TimeUnit::kMicroseconds, TimeUnit::kMilliseconds,
+                        TimeUnit::kSeconds}) {
     for (const char* text : {"0", "1", "-1", "1520530308", "112574307"}) {
       EXPECT_EQ(FormatTime(Parse(text, unit), unit), text);
     }

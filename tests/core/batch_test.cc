@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "orient/core/convert.h"
+#include "gtest/gtest.h"
 #include "internal/codec.h"
 #include "internal/simd_math.h"
-#include "gtest/gtest.h"
+#include "orient/core/convert.h"
 #include "tests/testing/matchers.h"
 #include "tests/testing/random.h"
 
@@ -43,8 +43,8 @@ double WorstDifference(const std::string& from, const std::string& to,
     SampleStatus st;
     internal::Quat q;
     // As the batch: a quaternion kept at its own scale for a scale-free (Euler) output.
-    const bool ok = internal::Decode(lf, &in[i * c->input_width()], &q, &st,
-                                     !internal::EncodeIsScaleFree(lt));
+    const bool ok =
+        internal::Decode(lf, &in[i * c->input_width()], &q, &st, !internal::EncodeIsScaleFree(lt));
     EXPECT_EQ(status[i].error, st.error) << from << " sample " << i;
     if (!ok) continue;
     std::vector<double> ref(c->output_width());
@@ -112,8 +112,8 @@ INSTANTIATE_TEST_SUITE_P(AllSequences, BatchEuler, ::testing::ValuesIn(AllSequen
 TEST(Batch, YprRpyMatrixAndFramesMatchScalarReference) {
   SeededRandom rng(63);
   const std::vector<double> q = RandomQuaternions(rng, kSamples);
-  for (const char* to : {"ypr", "rpy:deg", "matrix", "matrix:colmajor:passive", "quat:xyzw",
-                         "quat:passive"}) {
+  for (const char* to :
+       {"ypr", "rpy:deg", "matrix", "matrix:colmajor:passive", "quat:xyzw", "quat:passive"}) {
     EXPECT_LE(WorstDifference("quat", to, q), kScalarReferenceTol) << to;
   }
   // Matrices in (row- and column-major), frame changes, and a representation the kernels
@@ -157,11 +157,11 @@ TEST(Batch, MatrixOutputIsTheScalarReferenceBitForBit) {
 
 TEST(Batch, BadSamplesAmongGoodOnesGetTheScalarStatus) {
   const double inf = INFINITY, nan = NAN;
-  const std::vector<double> q = {1, 0, 0, 0,   nan, 0, 0, 0,  0, 0, 0, 0,   1e-10, 0, 0, 0,
-                                 3e200, 0, 4e200, 0,   0, inf, 0, 0,  0.5, 0.5, 0.5, 0.5};
+  const std::vector<double> q = {1, 0, 0,     0, nan,   0, 0, 0,   0, 0, 0,   0,   1e-10, 0,
+                                 0, 0, 3e200, 0, 4e200, 0, 0, inf, 0, 0, 0.5, 0.5, 0.5,   0.5};
   EXPECT_LE(WorstDifference("quat", "ypr", q), kScalarReferenceTol);
-  const std::vector<double> m = {1, 0, 0, 0, 1, 0, 0, 0, 1,   1, 0, 0, 0, 1, 0, 0, 0, -1,
-                                 2, 0, 0, 0, 1, 0, 0, 0, 1,   nan, 0, 0, 0, 1, 0, 0, 0, 1};
+  const std::vector<double> m = {1, 0, 0, 0, 1, 0, 0, 0, 1, 1,   0, 0, 0, 1, 0, 0, 0, -1,
+                                 2, 0, 0, 0, 1, 0, 0, 0, 1, nan, 0, 0, 0, 1, 0, 0, 0, 1};
   EXPECT_LE(WorstDifference("matrix", "quat", m), kScalarReferenceTol);
   EXPECT_LE(WorstDifference("matrix:orthonormalize", "quat", m), kScalarReferenceTol);
 }
@@ -171,13 +171,13 @@ TEST(Batch, BadSamplesAmongGoodOnesGetTheScalarStatus) {
 TEST(Batch, EveryOutputValueIsWrittenGoodSampleOrBad) {
   SeededRandom rng(65);
   std::vector<double> q = RandomQuaternions(rng, 2 * internal::kTile + 3);
-  q[4] = NAN;                        // sample 1
+  q[4] = NAN;                                                     // sample 1
   q[4 * 9 + 0] = q[4 * 9 + 1] = q[4 * 9 + 2] = q[4 * 9 + 3] = 0;  // sample 9: zero
-  q[4 * 20 + 2] = INFINITY;          // sample 20, in the second tile
+  q[4 * 20 + 2] = INFINITY;                                       // sample 20, in the second tile
   const size_t n = q.size() / 4;
-  for (const char* to : {"quat", "quat:xyzw", "ypr", "rpy:deg", "euler:ZXZ", "euler:xyz",
-                         "matrix", "matrix:colmajor", "axisangle", "rotvec", "mrp",
-                         "quat@ros", "ypr:passive@unity"}) {
+  for (const char* to :
+       {"quat", "quat:xyzw", "ypr", "rpy:deg", "euler:ZXZ", "euler:xyz", "matrix",
+        "matrix:colmajor", "axisangle", "rotvec", "mrp", "quat@ros", "ypr:passive@unity"}) {
     const bool framed = std::string(to).find('@') != std::string::npos;
     const absl::StatusOr<Converter> c = Converter::Create(framed ? "quat@ned" : "quat", to);
     ASSERT_THAT(c, IsOk()) << to;
@@ -186,8 +186,8 @@ TEST(Batch, EveryOutputValueIsWrittenGoodSampleOrBad) {
     std::vector<SampleStatus> status(n);
     ASSERT_THAT(c->ConvertBatch(q, absl::MakeSpan(out), absl::MakeSpan(status)), IsOk());
     for (size_t i = 0; i < out.size(); ++i) {
-      ASSERT_NE(out[i], sentinel) << to << ": value " << i << " (sample "
-                                  << i / c->output_width() << ") was not written";
+      ASSERT_NE(out[i], sentinel) << to << ": value " << i << " (sample " << i / c->output_width()
+                                  << ") was not written";
     }
     for (size_t i : {size_t{1}, size_t{9}, size_t{20}}) {
       EXPECT_FALSE(status[i].ok()) << to << " sample " << i;

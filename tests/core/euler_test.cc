@@ -355,8 +355,8 @@ TEST_P(EulerSequenceTest, JustOutsideBandIsNotFlagged) {
   }
 }
 
-// docs/conventions.md §3: 1e-6 rad off the singularity is not locked and round-trips to 1e-12, and the
-// middle angle itself is accurate (the direct method is well conditioned there).
+// docs/conventions.md §3: 1e-6 rad off the singularity is not locked and round-trips to 1e-12, and
+// the middle angle itself is accurate (the direct method is well conditioned there).
 TEST_P(EulerSequenceTest, NearGimbalLockRoundTripsToRounding) {
   SeededRandom rng(309);
   for (double singular : SingularValues()) {

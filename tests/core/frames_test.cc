@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "Eigen/Geometry"
-#include "orient/core/convert.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "orient/core/convert.h"
 #include "tests/testing/matchers.h"
 #include "tests/testing/oracle.h"
 #include "tests/testing/random.h"

@@ -1,5 +1,5 @@
-// Tests for orient/core/spec.h: the text spec REPR[:OPTION]...[@FRAME] of docs/conventions.md §2 parsed
-// and printed back for every representation, option order and frame form, and every error
+// Tests for orient/core/spec.h: the text spec REPR[:OPTION]...[@FRAME] of docs/conventions.md §2
+// parsed and printed back for every representation, option order and frame form, and every error
 // (unknown, repeated, conflicting and misplaced words) with the offending word quoted.
 #include "orient/core/spec.h"
 
@@ -11,9 +11,9 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
-#include "orient/core/spec_catalog.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "orient/core/spec_catalog.h"
 #include "tests/testing/matchers.h"
 #include "tests/testing/oracle.h"
 
@@ -444,16 +444,16 @@ TEST(SpecCatalog, EachGroupHasOneDefaultAndItsWordsConflict) {
 TEST(ParseSpec, AnUnknownOptionListsWhatThatRepresentationTakes) {
   EXPECT_THAT(ParseSpec("quat:wxzy"),
               StatusIs(absl::StatusCode::kInvalidArgument,
-                            "spec 'quat:wxzy': unknown option 'wxzy' for quat (quat takes wxyz, "
-                            "xyzw, passive)"));
+                       "spec 'quat:wxzy': unknown option 'wxzy' for quat (quat takes wxyz, "
+                       "xyzw, passive)"));
   EXPECT_THAT(ParseSpec("euler:ZYX:degs"),
               StatusIs(absl::StatusCode::kInvalidArgument,
-                            "unknown option 'degs' for euler (euler takes a sequence such as ZYX "
-                            "or xyz, rad, deg, passive)"));
+                       "unknown option 'degs' for euler (euler takes a sequence such as ZYX "
+                       "or xyz, rad, deg, passive)"));
   EXPECT_THAT(ParseSpec("quat:ZYX"),
               StatusIs(absl::StatusCode::kInvalidArgument,
-                            "option 'ZYX' is an Euler sequence, which quat does not take; "
-                            "euler:ZYX does"));
+                       "option 'ZYX' is an Euler sequence, which quat does not take; "
+                       "euler:ZYX does"));
 }
 
 // ------------------------------------ BuildSpec -------------------------------------------
@@ -504,13 +504,21 @@ TEST(BuildSpec, AcceptsAnOptionExactlyWhereTheTextDoes) {
       }
       text += absl::StrCat(":", o.word);
       switch (o.group) {
-        case OptionGroup::kUnit: f.unit = static_cast<AngleUnit>(o.value); break;
+        case OptionGroup::kUnit:
+          f.unit = static_cast<AngleUnit>(o.value);
+          break;
         case OptionGroup::kQuaternionOrder:
           f.quaternion_order = static_cast<QuaternionOrder>(o.value);
           break;
-        case OptionGroup::kMatrixOrder: f.matrix_order = static_cast<MatrixOrder>(o.value); break;
-        case OptionGroup::kOrthonormalize: f.orthonormalize = true; break;
-        case OptionGroup::kPassive: f.passive = true; break;
+        case OptionGroup::kMatrixOrder:
+          f.matrix_order = static_cast<MatrixOrder>(o.value);
+          break;
+        case OptionGroup::kOrthonormalize:
+          f.orthonormalize = true;
+          break;
+        case OptionGroup::kPassive:
+          f.passive = true;
+          break;
       }
       SCOPED_TRACE(text);
       const absl::StatusOr<Spec> parsed = ParseSpec(text);
@@ -520,8 +528,8 @@ TEST(BuildSpec, AcceptsAnOptionExactlyWhereTheTextDoes) {
       if (!built.ok()) {
         // The same reason, under the field's name.
         EXPECT_THAT(std::string(built.status().message()),
-                    ::testing::StartsWith(absl::StrCat(InfoOf(o.group).field, ": option '",
-                                                       o.word, "' does not apply to ")));
+                    ::testing::StartsWith(absl::StrCat(InfoOf(o.group).field, ": option '", o.word,
+                                                       "' does not apply to ")));
       }
     }
   }
@@ -542,7 +550,8 @@ TEST(BuildSpec, ErrorsNameTheField) {
   cases[3].fields.representation = Representation::kYpr;
   cases[3].fields.euler_axes = {Axis::kX, Axis::kY, Axis::kZ};
   cases[3].fields.euler_kind = EulerKind::kIntrinsic;
-  cases[3].message = "euler_axes: option 'XYZ' does not apply to ypr, which is always intrinsic ZYX";
+  cases[3].message =
+      "euler_axes: option 'XYZ' does not apply to ypr, which is always intrinsic ZYX";
   cases[4].fields.representation = Representation::kEuler;
   cases[4].fields.euler_axes = {Axis::kZ, Axis::kZ, Axis::kX};
   cases[4].fields.euler_kind = EulerKind::kExtrinsic;
@@ -563,7 +572,7 @@ TEST(BuildSpec, ErrorsNameTheField) {
   SpecFields unknown;
   unknown.representation = static_cast<Representation>(42);
   EXPECT_THAT(BuildSpec(unknown), StatusIs(absl::StatusCode::kInvalidArgument,
-                                                "representation: 42 is not a known value"));
+                                           "representation: 42 is not a known value"));
 }
 
 TEST(RepresentationName, RoundTripsEveryRepresentation) {

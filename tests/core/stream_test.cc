@@ -5,10 +5,10 @@
 #include <memory>
 #include <vector>
 
-#include "orient/core/continuity.h"
-#include "orient/core/slerp.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "orient/core/continuity.h"
+#include "orient/core/slerp.h"
 #include "tests/testing/matchers.h"
 #include "tests/testing/random.h"
 
@@ -158,9 +158,8 @@ TEST(Continuity, PitchOverTheTopKeepsYawAndRollSteady) {
   for (int i = 0; i <= 40; ++i) {
     // Build the true rotation Rz(30)·Ry(80 + i/2)·Rx(10) through the quaternion path.
     const double pitch = 80.0 + i * 0.5;
-    const absl::StatusOr<Quaternion> q =
-        FromEuler(*EulerSequence::Parse("ZYX"), 30 * M_PI / 180, pitch * M_PI / 180,
-                  10 * M_PI / 180);
+    const absl::StatusOr<Quaternion> q = FromEuler(*EulerSequence::Parse("ZYX"), 30 * M_PI / 180,
+                                                   pitch * M_PI / 180, 10 * M_PI / 180);
     const EulerResult canonical = ToEuler(*q, *EulerSequence::Parse("ZYX"));
     for (double a : canonical.angles) in.push_back(a * 180 / M_PI);
   }
@@ -192,8 +191,8 @@ TEST(Continuity, GimbalLockHoldsTheThirdAngle) {
       EXPECT_NEAR(out.values[3 * 3 + 2], out.values[3 * 2 + 2], 1e-9) << "third angle held";
       for (int i = 0; i < 7; ++i) {
         const Quaternion want = *FromEuler(seq, in[3 * i], in[3 * i + 1], in[3 * i + 2]);
-        const Quaternion got = *FromEuler(seq, out.values[3 * i], out.values[3 * i + 1],
-                                          out.values[3 * i + 2]);
+        const Quaternion got =
+            *FromEuler(seq, out.values[3 * i], out.values[3 * i + 1], out.values[3 * i + 2]);
         EXPECT_TRUE(QuatNear(got, want, 1e-9)) << "sample " << i;
         EXPECT_NEAR(out.values[3 * i + 2], 0.7, 1e-2) << "no jump in the third angle";
       }
@@ -244,8 +243,7 @@ class SpanSink final : public OutputSink {
     flags.reset(new bool[outputs]);
     times.assign(timestamps ? outputs : 0, -7);
     flag_count = gimbal_flags ? outputs : 0;
-    return {absl::MakeSpan(values), absl::MakeSpan(flags.get(), flag_count),
-            absl::MakeSpan(times)};
+    return {absl::MakeSpan(values), absl::MakeSpan(flags.get(), flag_count), absl::MakeSpan(times)};
   }
   int reserves = 0;
   std::vector<double> values;
@@ -267,7 +265,7 @@ TEST(StreamSink, MatchesConvertBatchAndKeepsTheStreamRules) {
     t[i] = 1000 * i;
   }
   in[3 * 5] = std::nan("");
-  t[40] = t[39];  // out of order
+  t[40] = t[39];                                   // out of order
   for (int i = 200; i < kN; ++i) t[i] += 1000000;  // a 1 ms jump: a gap over 10 µs
   const absl::StatusOr<Converter> c = Converter::Create("euler:ZYX", "matrix");
   ASSERT_THAT(c, IsOk());
@@ -421,10 +419,9 @@ TEST(Resample, NeverAcrossAGap) {
   StreamOutput out;
   const std::vector<double> in(16, 0.5);
   // 0 s, 0.5 s, then a 3 s gap, then 3.55 s.
-  ASSERT_THAT(s.Process(in, std::vector<int64_t>{0, kSecond / 2, 7 * kSecond / 2,
-                                                   71 * kSecond / 20},
-                        &out),
-              IsOk());
+  ASSERT_THAT(
+      s.Process(in, std::vector<int64_t>{0, kSecond / 2, 7 * kSecond / 2, 71 * kSecond / 20}, &out),
+      IsOk());
   // Grid: 0, 0.1 … 0.5 (6 points); 0.6 … 3.4 are inside the gap (29 points, skipped);
   // 3.5 lands on a sample; 3.55 ends before 3.6.
   ASSERT_EQ(out.gaps.size(), 1u);

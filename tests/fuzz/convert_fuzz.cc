@@ -15,12 +15,11 @@
 #include <string>
 #include <vector>
 
-#include "fuzzer/FuzzedDataProvider.h"  // LLVM 14's, vendored in third_party/
-
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/types/span.h"
+#include "fuzzer/FuzzedDataProvider.h"  // LLVM 14's, vendored in third_party/
 #include "orient/core/convert.h"
 #include "orient/core/spec.h"
 
@@ -33,21 +32,69 @@ constexpr double kUnitTolerance = 1e-12;
 constexpr double kAngleSlack = 1e-12;
 
 const char* const kSpecs[] = {
-    "quat",           "quat:xyzw",       "quat:passive",   "quat@ned",
-    "quat@ros",       "quat@NED/FLU",    "euler:ZYX",      "euler:zyx:deg",
-    "euler:ZXZ",      "euler:xyx:deg",   "euler:YXY:passive", "ypr:deg",
-    "ypr@ned",        "rpy",             "rpy:deg@unity",  "matrix",
-    "matrix:colmajor", "matrix:orthonormalize", "matrix:colmajor:orthonormalize@ros",
-    "axisangle",      "axisangle:deg",   "rotvec",         "rotvec:deg:passive",
-    "mrp",            "mrp@unreal",      "euler:XYZ:deg@ned", "quat@unity",
+    "quat",
+    "quat:xyzw",
+    "quat:passive",
+    "quat@ned",
+    "quat@ros",
+    "quat@NED/FLU",
+    "euler:ZYX",
+    "euler:zyx:deg",
+    "euler:ZXZ",
+    "euler:xyx:deg",
+    "euler:YXY:passive",
+    "ypr:deg",
+    "ypr@ned",
+    "rpy",
+    "rpy:deg@unity",
+    "matrix",
+    "matrix:colmajor",
+    "matrix:orthonormalize",
+    "matrix:colmajor:orthonormalize@ros",
+    "axisangle",
+    "axisangle:deg",
+    "rotvec",
+    "rotvec:deg:passive",
+    "mrp",
+    "mrp@unreal",
+    "euler:XYZ:deg@ned",
+    "quat@unity",
 };
 constexpr size_t kSpecCount = sizeof(kSpecs) / sizeof(kSpecs[0]);
 
 const double kSpecials[] = {
-    0.0, -0.0, 1.0, -1.0, 0.5, -0.5, 0.7071067811865476, -0.7071067811865476,
-    kPi, -kPi, kPi / 2, -kPi / 2, 180.0, -180.0, 90.0, -90.0, 1e-9, 1e-10, 1e-300, 4.9e-324,
-    1e300, 1.7976931348623157e308, -1.7976931348623157e308, 1e6, 1e6 + 1, 1e16,
-    std::nan(""), INFINITY, -INFINITY, 2.2250738585072014e-308, 1 - 1e-16, 1 + 1e-12,
+    0.0,
+    -0.0,
+    1.0,
+    -1.0,
+    0.5,
+    -0.5,
+    0.7071067811865476,
+    -0.7071067811865476,
+    kPi,
+    -kPi,
+    kPi / 2,
+    -kPi / 2,
+    180.0,
+    -180.0,
+    90.0,
+    -90.0,
+    1e-9,
+    1e-10,
+    1e-300,
+    4.9e-324,
+    1e300,
+    1.7976931348623157e308,
+    -1.7976931348623157e308,
+    1e6,
+    1e6 + 1,
+    1e16,
+    std::nan(""),
+    INFINITY,
+    -INFINITY,
+    2.2250738585072014e-308,
+    1 - 1e-16,
+    1 + 1e-12,
 };
 constexpr size_t kSpecialCount = sizeof(kSpecials) / sizeof(kSpecials[0]);
 
@@ -93,11 +140,11 @@ void CheckQuaternion(const double* v, const orient::Spec& s, size_t i) {
     const double first = x != 0 ? x : (y != 0 ? y : z);
     canonical = first > 0;
   }
-  if (!canonical) Fail(absl::StrCat("sample ", i, ": q not canonical: ", w, " ", x, " ", y, " ", z));
+  if (!canonical)
+    Fail(absl::StrCat("sample ", i, ": q not canonical: ", w, " ", x, " ", y, " ", z));
 }
 
-void CheckEuler(const double* v, const orient::Spec& s, const orient::SampleStatus& st,
-                size_t i) {
+void CheckEuler(const double* v, const orient::Spec& s, const orient::SampleStatus& st, size_t i) {
   const double half = s.unit == orient::AngleUnit::kDegrees ? 180.0 : kPi;
   double a1 = v[0], a2 = v[1], a3 = v[2];
   bool proper = false;
@@ -117,8 +164,7 @@ void CheckEuler(const double* v, const orient::Spec& s, const orient::SampleStat
   if (st.gimbal_lock && a3 != 0) Fail(absl::StrCat("sample ", i, ": gimbal lock with a3 ", a3));
 }
 
-void CheckSample(const double* v, const orient::Spec& s, const orient::SampleStatus& st,
-                 size_t i) {
+void CheckSample(const double* v, const orient::Spec& s, const orient::SampleStatus& st, size_t i) {
   const double half = s.unit == orient::AngleUnit::kDegrees ? 180.0 : kPi;
   switch (s.representation) {
     case orient::Representation::kQuaternion:
@@ -138,8 +184,8 @@ void CheckSample(const double* v, const orient::Spec& s, const orient::SampleSta
           }
         }
       }
-      const double det = v[0] * (v[4] * v[8] - v[5] * v[7]) -
-                         v[1] * (v[3] * v[8] - v[5] * v[6]) + v[2] * (v[3] * v[7] - v[4] * v[6]);
+      const double det = v[0] * (v[4] * v[8] - v[5] * v[7]) - v[1] * (v[3] * v[8] - v[5] * v[6]) +
+                         v[2] * (v[3] * v[7] - v[4] * v[6]);
       if (!(std::fabs(det - 1) <= kUnitTolerance)) Fail(absl::StrCat("sample ", i, ": det ", det));
       return;
     }
@@ -175,8 +221,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     return 0;
   }
-  g_context = absl::StrCat("from ", orient::FormatSpec(c->from()), " to ",
-                           orient::FormatSpec(c->to()));
+  g_context =
+      absl::StrCat("from ", orient::FormatSpec(c->from()), " to ", orient::FormatSpec(c->to()));
   const size_t in_w = c->input_width(), out_w = c->output_width();
   const size_t n = fdp.ConsumeIntegralInRange<size_t>(0, 300);
   std::vector<double> in;
@@ -188,7 +234,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     std::vector<double> out(samples * out_w);
     std::vector<orient::SampleStatus> st(samples);
     absl::Status s = c->ConvertBatch(in, absl::MakeSpan(out), absl::MakeSpan(st));
-    if (s.code() != absl::StatusCode::kInvalidArgument) Fail("ragged input accepted: " + s.ToString());
+    if (s.code() != absl::StatusCode::kInvalidArgument)
+      Fail("ragged input accepted: " + s.ToString());
     in.resize(samples * in_w);
   }
   std::vector<double> out(samples * out_w, 12345.0);
@@ -211,12 +258,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     if (st[i].ok()) {
       for (size_t k = 0; k < out_w; ++k) {
-        if (!std::isfinite(v[k])) Fail(absl::StrCat("sample ", i, ": ok but value ", k, " is ", v[k]));
+        if (!std::isfinite(v[k]))
+          Fail(absl::StrCat("sample ", i, ": ok but value ", k, " is ", v[k]));
       }
       CheckSample(v, c->to(), st[i], i);
     } else {
       for (size_t k = 0; k < out_w; ++k) {
-        if (!std::isnan(v[k])) Fail(absl::StrCat("sample ", i, ": bad but value ", k, " is ", v[k]));
+        if (!std::isnan(v[k]))
+          Fail(absl::StrCat("sample ", i, ": bad but value ", k, " is ", v[k]));
       }
     }
     // The one-sample path agrees on whether and why a sample is bad.

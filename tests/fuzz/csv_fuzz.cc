@@ -18,8 +18,7 @@
 namespace {
 
 [[noreturn]] void Fail(const char* what, const std::string& line, const std::string& detail) {
-  std::fprintf(stderr, "csv_fuzz: %s\n  line: '%s'\n  %s\n", what, line.c_str(),
-               detail.c_str());
+  std::fprintf(stderr, "csv_fuzz: %s\n  line: '%s'\n  %s\n", what, line.c_str(), detail.c_str());
   std::abort();
 }
 

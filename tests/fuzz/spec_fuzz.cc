@@ -3,8 +3,8 @@
 // spec and prints the same text again (FormatSpec is a fixed point).
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "absl/status/status.h"
@@ -21,10 +21,10 @@ bool SameFrame(const std::optional<orient::Frame>& a, const std::optional<orient
 }
 
 bool SameSpec(const orient::Spec& a, const orient::Spec& b) {
-  return a.representation == b.representation && a.sequence == b.sequence &&
-         a.unit == b.unit && a.quaternion_order == b.quaternion_order &&
-         a.matrix_order == b.matrix_order && a.orthonormalize == b.orthonormalize &&
-         a.passive == b.passive && SameFrame(a.frame, b.frame);
+  return a.representation == b.representation && a.sequence == b.sequence && a.unit == b.unit &&
+         a.quaternion_order == b.quaternion_order && a.matrix_order == b.matrix_order &&
+         a.orthonormalize == b.orthonormalize && a.passive == b.passive &&
+         SameFrame(a.frame, b.frame);
 }
 
 [[noreturn]] void Fail(const char* what, absl::string_view text, const std::string& detail) {

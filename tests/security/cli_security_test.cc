@@ -107,8 +107,8 @@ TEST_F(CliSecurityTest, HealthNeedsTlsButNoToken) {
 TEST_F(CliSecurityTest, FailedHandshakesAreUnavailable) {
   StartSecureServer();
   std::vector<std::vector<std::string>> cases = {
-      {},                                          // plaintext against TLS
-      {"--tls_ca=" + certs_.Path("ca.crt")},       // no client certificate
+      {},                                     // plaintext against TLS
+      {"--tls_ca=" + certs_.Path("ca.crt")},  // no client certificate
       {"--tls_ca=" + certs_.Path("ca.crt"), "--tls_cert=" + certs_.Path("other-client.crt"),
        "--tls_key=" + certs_.Path("other-client.key")},  // a client certificate of another CA
       {"--tls_ca=" + certs_.Path("other-ca.crt"), "--tls_cert=" + certs_.Path("client.crt"),

@@ -14,14 +14,14 @@ namespace {
 using ::testing::HasSubstr;
 
 TEST(IsLoopbackListenAddress, LoopbackOnly) {
-  for (const char* a : {"127.0.0.1:50051", "127.1.2.3:0", "localhost:1", "LOCALHOST:1",
-                        "[::1]:50051", "[::ffff:127.0.0.1]:5", "unix:/tmp/orient.sock",
-                        "unix-abstract:orient"}) {
+  for (const char* a :
+       {"127.0.0.1:50051", "127.1.2.3:0", "localhost:1", "LOCALHOST:1", "[::1]:50051",
+        "[::ffff:127.0.0.1]:5", "unix:/tmp/orient.sock", "unix-abstract:orient"}) {
     EXPECT_TRUE(IsLoopbackListenAddress(a)) << a;
   }
-  for (const char* a : {"0.0.0.0:50051", "[::]:50051", ":50051", "10.0.0.1:50051",
-                        "128.0.0.1:1", "[::ffff:10.0.0.1]:5", "orient.internal:50051",
-                        "localhost.example.com:1", "[::1:50051", "1.127.0.0:1"}) {
+  for (const char* a : {"0.0.0.0:50051", "[::]:50051", ":50051", "10.0.0.1:50051", "128.0.0.1:1",
+                        "[::ffff:10.0.0.1]:5", "orient.internal:50051", "localhost.example.com:1",
+                        "[::1:50051", "1.127.0.0:1"}) {
     EXPECT_FALSE(IsLoopbackListenAddress(a)) << a;
   }
 }
@@ -71,9 +71,9 @@ TEST(TokenAuthCheck, Metadata) {
   EXPECT_EQ(auth->Check(Md{{"authorization", "tok"}}).code(), absl::StatusCode::kUnauthenticated);
   EXPECT_EQ(auth->Check(Md{{"authorization", "Bearer tok2"}}).code(),
             absl::StatusCode::kUnauthenticated);
-  EXPECT_EQ(auth->Check(Md{{"authorization", "Bearer tok"}, {"authorization", "Bearer tok"}})
-                .code(),
-            absl::StatusCode::kUnauthenticated);
+  EXPECT_EQ(
+      auth->Check(Md{{"authorization", "Bearer tok"}, {"authorization", "Bearer tok"}}).code(),
+      absl::StatusCode::kUnauthenticated);
 }
 
 TEST(ReadFlagFile, ErrorsNameTheFlagAndPath) {

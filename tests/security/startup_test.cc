@@ -2,16 +2,16 @@
 // combinations and files, and for a stray positional argument; and the loud warning for
 // plaintext off loopback. Only binds 127.0.0.1, except one brief 0.0.0.0:0 start that
 // receives no traffic.
+#include <grpcpp/grpcpp.h>
+
 #include <string>
 #include <vector>
-
-#include <grpcpp/grpcpp.h>
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "gmock/gmock.h"
-#include "orient/v1/orient_service.grpc.pb.h"
 #include "gtest/gtest.h"
+#include "orient/v1/orient_service.grpc.pb.h"
 #include "tests/security/test_certs.h"
 
 namespace orient::security_testing {
@@ -39,14 +39,18 @@ TEST_F(StartupTest, BadSecurityFlagsExitTwoNamingTheFlag) {
       {"cert without key", {"--tls_cert=" + crt}, "--tls_cert needs --tls_key"},
       {"key without cert", {"--tls_key=" + key}, "--tls_key needs --tls_cert"},
       {"client ca without cert", {"--tls_client_ca=" + ca}, "--tls_client_ca needs --tls_cert"},
-      {"missing cert", {"--tls_cert=" + missing, "--tls_key=" + key},
+      {"missing cert",
+       {"--tls_cert=" + missing, "--tls_key=" + key},
        "--tls_cert=" + missing + ": cannot read: No such file or directory"},
       {"missing key", {"--tls_cert=" + crt, "--tls_key=" + missing}, "--tls_key=" + missing},
-      {"missing client ca", {"--tls_cert=" + crt, "--tls_key=" + key, "--tls_client_ca=" + missing},
+      {"missing client ca",
+       {"--tls_cert=" + crt, "--tls_key=" + key, "--tls_client_ca=" + missing},
        "--tls_client_ca=" + missing},
-      {"key given as cert", {"--tls_cert=" + key, "--tls_key=" + key},
+      {"key given as cert",
+       {"--tls_cert=" + key, "--tls_key=" + key},
        "--tls_cert=" + key + ": not a PEM certificate"},
-      {"cert given as key", {"--tls_cert=" + crt, "--tls_key=" + crt},
+      {"cert given as key",
+       {"--tls_cert=" + crt, "--tls_key=" + crt},
        "--tls_key=" + crt + ": not a PEM private key"},
       {"a directory", {"--tls_cert=" + certs_.dir(), "--tls_key=" + key}, "not a regular file"},
       {"empty file", {"--auth_token_file=" + certs_.Write("empty", "")}, "the file is empty"},
@@ -56,7 +60,8 @@ TEST_F(StartupTest, BadSecurityFlagsExitTwoNamingTheFlag) {
       {"token with a space",
        {"--auth_token_file=" + certs_.Write("spaced", "good\nbad token\n")},
        "line 2: a token must be printable ASCII without spaces"},
-      {"missing token file", {"--auth_token_file=" + missing},
+      {"missing token file",
+       {"--auth_token_file=" + missing},
        "--auth_token_file=" + missing + ": cannot read"},
   };
   for (const BadFlags& c : cases) {
@@ -86,9 +91,9 @@ TEST_F(StartupTest, PositionalArgumentExitsTwoNamingIt) {
 }
 
 TEST_F(StartupTest, KeyOfAnotherCertificateFailsToStart) {
-  StartupRun run = RunOrientdStartup({"--listen=127.0.0.1:0",
-                                      "--tls_cert=" + certs_.Path("server.crt"),
-                                      "--tls_key=" + certs_.Path("client.key")});
+  StartupRun run =
+      RunOrientdStartup({"--listen=127.0.0.1:0", "--tls_cert=" + certs_.Path("server.crt"),
+                         "--tls_key=" + certs_.Path("client.key")});
   EXPECT_FALSE(run.listened);
   EXPECT_NE(run.exit_code, 0);
   EXPECT_THAT(run.err, HasSubstr("--tls_cert/--tls_key"));

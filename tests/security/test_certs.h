@@ -9,12 +9,12 @@
 #ifndef ORIENT_TESTS_SECURITY_TEST_CERTS_H_
 #define ORIENT_TESTS_SECURITY_TEST_CERTS_H_
 
+#include <grpcpp/grpcpp.h>
+
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <grpcpp/grpcpp.h>
 
 #include "absl/time/time.h"
 
@@ -54,10 +54,10 @@ class TestCerts {
 // it exits by itself: a start-up error), and returns what it wrote on stderr. Bounded by
 // `timeout` (then SIGKILL).
 struct StartupRun {
-  int exit_code = -1;      // its exit status; -1 if a signal (SIGKILL at the deadline) ended it
-  bool listened = false;   // it printed "orientd listening on ..."
-  std::string address;     // the address it printed
-  std::string err;         // everything on stderr
+  int exit_code = -1;     // its exit status; -1 if a signal (SIGKILL at the deadline) ended it
+  bool listened = false;  // it printed "orientd listening on ..."
+  std::string address;    // the address it printed
+  std::string err;        // everything on stderr
 };
 // `while_listening`, if set, runs with the printed address before the SIGTERM (to send calls
 // whose log lines the test then reads).

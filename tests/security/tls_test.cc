@@ -36,8 +36,8 @@ grpc::Status ConvertOnce(const std::shared_ptr<grpc::Channel>& channel) {
   grpc::Status status = stub->Convert(&context, request, &response);
   if (status.ok()) {
     EXPECT_TRUE(server_testing::MatchesReference(
-        response.result(), server_testing::ConvertInProcess("quat@ned", "ypr:deg@ros", values),
-        3, true, "tls convert"));
+        response.result(), server_testing::ConvertInProcess("quat@ned", "ypr:deg@ros", values), 3,
+        true, "tls convert"));
   } else {
     EXPECT_EQ(response.result().values_size(), 0);
   }
@@ -78,8 +78,8 @@ TEST_F(TlsTest, PlaintextClientAgainstTlsServerIsUnavailableAndServerKeepsServin
     grpc::Status status = ConvertOnce(server->NewChannel(grpc::InsecureChannelCredentials()));
     EXPECT_EQ(status.error_code(), grpc::StatusCode::UNAVAILABLE) << status.error_message();
   }
-  absl::StatusOr<int> health = server_testing::CheckHealth(
-      server->NewChannel(grpc::InsecureChannelCredentials()).get(), "");
+  absl::StatusOr<int> health =
+      server_testing::CheckHealth(server->NewChannel(grpc::InsecureChannelCredentials()).get(), "");
   EXPECT_EQ(health.status().code(), absl::StatusCode::kUnavailable) << health.status();
   grpc::Status after = ConvertOnce(server->NewChannel());
   EXPECT_TRUE(after.ok()) << "server stopped serving TLS clients: " << after.error_message();
@@ -114,8 +114,8 @@ TEST_F(TlsTest, MutualTlsWithoutClientCertificateIsUnavailableAndServerKeepsServ
   grpc::Status status = ConvertOnce(server->NewChannel(certs_.Credentials("ca.crt", "")));
   EXPECT_EQ(status.error_code(), grpc::StatusCode::UNAVAILABLE) << status.error_message();
   // Without a certificate not even health answers: the handshake fails before any call.
-  absl::StatusOr<int> health = server_testing::CheckHealth(
-      server->NewChannel(certs_.Credentials("ca.crt", "")).get(), "");
+  absl::StatusOr<int> health =
+      server_testing::CheckHealth(server->NewChannel(certs_.Credentials("ca.crt", "")).get(), "");
   EXPECT_EQ(health.status().code(), absl::StatusCode::kUnavailable) << health.status();
   grpc::Status after = ConvertOnce(server->NewChannel());
   EXPECT_TRUE(after.ok()) << after.error_message();

@@ -66,9 +66,9 @@ class TokenTest : public ::testing::Test {
 };
 
 TEST_F(TokenTest, RightTokenConverts) {
-  for (const std::string& auth : {absl::StrCat("Bearer ", kToken),
-                                  absl::StrCat("Bearer ", kSecondToken),
-                                  absl::StrCat("bearer ", kToken)}) {
+  for (const std::string& auth :
+       {absl::StrCat("Bearer ", kToken), absl::StrCat("Bearer ", kSecondToken),
+        absl::StrCat("bearer ", kToken)}) {
     Call call = ConvertWith(stub_.get(), auth);
     ASSERT_TRUE(call.status.ok()) << auth << ": " << call.status.error_message();
     ASSERT_EQ(call.response.result().values_size(), 3);

@@ -59,8 +59,8 @@ TEST_F(ConvertStreamTest, HundredThousandSamplesInOrderAndRight) {
     EXPECT_EQ(r.has_conversion(), b == 0);
     EXPECT_EQ(r.source_id(), "vehicle-1");
     ASSERT_TRUE(MatchesReference(r.result(),
-                                 ConvertInProcess("quat@ned", "ypr:deg@ros", batches[b]), 3,
-                                 true, absl::StrCat("batch ", b, " seed ", kSeed + b)));
+                                 ConvertInProcess("quat@ned", "ypr:deg@ros", batches[b]), 3, true,
+                                 absl::StrCat("batch ", b, " seed ", kSeed + b)));
     ASSERT_EQ(r.result().timestamps_ns_size(), kPerBatch);
     EXPECT_EQ(r.result().timestamps_ns(kPerBatch - 1), int64_t{b} * kPerBatch + kPerBatch - 1);
     samples += r.result().sample_count();
@@ -77,9 +77,9 @@ TEST_F(ConvertStreamTest, BadSamplesMidStreamKeepTheStreamOpen) {
   std::vector<std::vector<double>> batches;
   batches.push_back(RandomQuaternions(10, 1));
   std::vector<double> bad = RandomQuaternions(10, 2);
-  bad[4 * 3 + 1] = nan;                         // sample 3
+  bad[4 * 3 + 1] = nan;                            // sample 3
   for (int i = 0; i < 4; ++i) bad[4 * 6 + i] = 0;  // sample 6: zero quaternion
-  bad[4 * 9] = inf;                             // sample 9, the last
+  bad[4 * 9] = inf;                                // sample 9, the last
   batches.push_back(bad);
   batches.push_back(RandomQuaternions(10, 3));
   requests.push_back(Request(1, batches[0], "quat", "axisangle:deg"));
@@ -112,8 +112,8 @@ TEST_F(ConvertStreamTest, SpecChangeMidStream) {
   std::vector<v1::ConvertStreamRequest> requests;
   requests.push_back(Request(1, a, "quat", "ypr"));
   requests.push_back(Request(2, b, "", "matrix:colmajor"));  // change `to` only
-  requests.push_back(Request(3, c, "rpy:deg", ""));         // change `from` only
-  requests.push_back(Request(4, c));                        // a plain batch: specs as set
+  requests.push_back(Request(3, c, "rpy:deg", ""));          // change `from` only
+  requests.push_back(Request(4, c));                         // a plain batch: specs as set
   StreamRun run = RunStream(stub_.get(), requests);
   ASSERT_TRUE(run.status.ok()) << run.status.error_message();
   ASSERT_EQ(run.responses.size(), 4u);

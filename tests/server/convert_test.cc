@@ -68,8 +68,8 @@ TEST_F(ConvertTest, RandomBatchMatchesInProcessConverter) {
   v1::ConvertResponse response;
   grpc::Status status = Convert(request, &response);
   ASSERT_TRUE(status.ok()) << status.error_message();
-  EXPECT_TRUE(MatchesReference(response.result(), ConvertInProcess("quat", "euler:zxz:deg", in),
-                               3, /*gimbal_flags=*/true, "seed 7"));
+  EXPECT_TRUE(MatchesReference(response.result(), ConvertInProcess("quat", "euler:zxz:deg", in), 3,
+                               /*gimbal_flags=*/true, "seed 7"));
 }
 
 TEST_F(ConvertTest, StructuredSpecEqualsTextSpec) {
@@ -88,8 +88,8 @@ TEST_F(ConvertTest, StructuredSpecEqualsTextSpec) {
   ASSERT_TRUE(status.ok()) << status.error_message();
   EXPECT_EQ(response.conversion().from(), "quat:xyzw@ros");
   EXPECT_TRUE(MatchesReference(response.result(),
-                               ConvertInProcess("quat:xyzw@ros", "euler:ZYX:deg@ned", in), 3,
-                               true, "structured"));
+                               ConvertInProcess("quat:xyzw@ros", "euler:ZYX:deg@ned", in), 3, true,
+                               "structured"));
 
   // The same frame given as triads.
   to->mutable_triads()->set_world("NED");
@@ -98,14 +98,14 @@ TEST_F(ConvertTest, StructuredSpecEqualsTextSpec) {
   status = Convert(request, &by_triads);
   ASSERT_TRUE(status.ok()) << status.error_message();
   EXPECT_TRUE(MatchesReference(by_triads.result(),
-                               ConvertInProcess("quat:xyzw@ros", "euler:ZYX:deg@ned", in), 3,
-                               true, "triads"));
+                               ConvertInProcess("quat:xyzw@ros", "euler:ZYX:deg@ned", in), 3, true,
+                               "triads"));
 }
 
 TEST_F(ConvertTest, BadSamplesGetErrorsAndTheOthersConvert) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  const std::vector<double> in = {1, 0, 0, 0,  nan, 0, 0, 0,  0.5, 0.5, 0.5, 0.5,
-                                  0, 0, 0, 0,  0, 0, 0, 2};
+  const std::vector<double> in = {1,   0,   0, 0, nan, 0, 0, 0, 0.5, 0.5,
+                                  0.5, 0.5, 0, 0, 0,   0, 0, 0, 0,   2};
   v1::ConvertRequest request;
   *request.mutable_from() = TextSpec("quat");
   *request.mutable_to() = TextSpec("rotvec");
@@ -113,8 +113,8 @@ TEST_F(ConvertTest, BadSamplesGetErrorsAndTheOthersConvert) {
   v1::ConvertResponse response;
   grpc::Status status = Convert(request, &response);
   ASSERT_TRUE(status.ok()) << status.error_message();
-  EXPECT_TRUE(MatchesReference(response.result(), ConvertInProcess("quat", "rotvec", in), 3,
-                               false, "bad samples"));
+  EXPECT_TRUE(MatchesReference(response.result(), ConvertInProcess("quat", "rotvec", in), 3, false,
+                               "bad samples"));
   ASSERT_EQ(response.result().errors_size(), 2);
   EXPECT_EQ(response.result().errors(0).index(), 1u);
   EXPECT_EQ(response.result().errors(0).code(), v1::SAMPLE_ERROR_CODE_NON_FINITE);

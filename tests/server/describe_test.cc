@@ -3,11 +3,11 @@
 #include <set>
 #include <string>
 
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
 #include "orient/core/euler.h"
 #include "orient/core/frames.h"
 #include "orient/core/spec.h"
-#include "gmock/gmock.h"
-#include "gtest/gtest.h"
 #include "orient/v1/orient_service.grpc.pb.h"
 #include "tests/server/orientd_process.h"
 #include "tests/server/test_util.h"
@@ -101,8 +101,8 @@ TEST_F(DescribeTest, ListsOptionsUnitsAndFrameLetters) {
     options.insert(o.name());
     EXPECT_FALSE(o.applies_to().empty()) << o.name();
   }
-  for (const char* o : {"rad", "deg", "wxyz", "xyzw", "rowmajor", "colmajor", "orthonormalize",
-                        "passive"}) {
+  for (const char* o :
+       {"rad", "deg", "wxyz", "xyzw", "rowmajor", "colmajor", "orthonormalize", "passive"}) {
     EXPECT_EQ(options.count(o), 1u) << o;
   }
   for (const v1::OptionInfo& o : d_.options()) {

@@ -4,6 +4,9 @@
 // nothing is lost (the good samples around a bad one, the requests answered before a stream
 // ends). The rows of docs/conventions.md §4 come first, then the faults.
 #include <fcntl.h>
+#include <grpcpp/generic/generic_stub.h>
+#include <grpcpp/grpcpp.h>
+#include <grpcpp/support/byte_buffer.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
@@ -22,18 +25,14 @@
 #include <thread>
 #include <vector>
 
-#include <grpcpp/generic/generic_stub.h>
-#include <grpcpp/grpcpp.h>
-#include <grpcpp/support/byte_buffer.h>
-
 #include "absl/strings/str_cat.h"
 #include "absl/synchronization/notification.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
-#include "orient/client/convert_stream.h"
-#include "orient/client/orient_client.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "orient/client/convert_stream.h"
+#include "orient/client/orient_client.h"
 #include "orient/v1/orient_service.grpc.pb.h"
 #include "tests/server/corrupting_proxy.h"
 #include "tests/server/orientd_process.h"
@@ -60,8 +59,7 @@ v1::ConvertRequest Request(const std::string& from, const std::string& to,
 }
 
 v1::ConvertStreamRequest StreamRequest(uint64_t sequence, const std::vector<double>& values,
-                                       const std::string& from = "",
-                                       const std::string& to = "") {
+                                       const std::string& from = "", const std::string& to = "") {
   v1::ConvertStreamRequest r;
   r.set_sequence(sequence);
   if (!from.empty()) *r.mutable_from() = TextSpec(from);
@@ -178,8 +176,7 @@ TEST_F(FaultMatrix, InfiniteValueRejectsThatSampleAlone) {
 }
 
 TEST_F(FaultMatrix, TinyQuaternionRejectsThatSampleAlone) {
-  ExpectBadSampleRow("quat", {1e-10, 0, 0, 0}, v1::SAMPLE_ERROR_CODE_QUATERNION_NORM_TOO_SMALL,
-                     "");
+  ExpectBadSampleRow("quat", {1e-10, 0, 0, 0}, v1::SAMPLE_ERROR_CODE_QUATERNION_NORM_TOO_SMALL, "");
 }
 
 TEST_F(FaultMatrix, NonOrthonormalMatrixRejectsThatSampleAlone) {
@@ -188,8 +185,8 @@ TEST_F(FaultMatrix, NonOrthonormalMatrixRejectsThatSampleAlone) {
 }
 
 TEST_F(FaultMatrix, ReflectionMatrixRejectsThatSampleAlone) {
-  ExpectBadSampleRow("matrix", {1, 0, 0, 0, 1, 0, 0, 0, -1}, v1::SAMPLE_ERROR_CODE_MATRIX_REFLECTION,
-                     "");
+  ExpectBadSampleRow("matrix", {1, 0, 0, 0, 1, 0, 0, 0, -1},
+                     v1::SAMPLE_ERROR_CODE_MATRIX_REFLECTION, "");
 }
 
 TEST_F(FaultMatrix, OrthonormalizeAcceptsANearRotation) {
@@ -211,9 +208,9 @@ TEST_F(FaultMatrix, WrongValueCountNamesExpectedAndGiven) {
   EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(status.error_message(), HasSubstr("5 values are not a whole number of samples of 4"));
   // In a stream: the requests before it are answered, then the stream ends.
-  StreamRun run = RunStream(stub_.get(), {StreamRequest(1, {1, 0, 0, 0}, "quat", "ypr"),
-                                          StreamRequest(2, {1, 0, 0}),
-                                          StreamRequest(3, {1, 0, 0, 0})});
+  StreamRun run =
+      RunStream(stub_.get(), {StreamRequest(1, {1, 0, 0, 0}, "quat", "ypr"),
+                              StreamRequest(2, {1, 0, 0}), StreamRequest(3, {1, 0, 0, 0})});
   EXPECT_EQ(run.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(run.status.error_message(), HasSubstr("request sequence 2"));
   EXPECT_THAT(run.status.error_message(), HasSubstr("3 values"));
@@ -223,9 +220,11 @@ TEST_F(FaultMatrix, WrongValueCountNamesExpectedAndGiven) {
 }
 
 TEST_F(FaultMatrix, UnknownWordsInASpecAreNamed) {
-  const std::vector<std::pair<std::string, std::string>> rows = {
-      {"euler:ZYQ", "ZYQ"}, {"quat:sideways", "sideways"}, {"ypr:grad", "grad"},
-      {"quat@ABC/FLU", "ABC"}, {"quat@mars", "mars"}};
+  const std::vector<std::pair<std::string, std::string>> rows = {{"euler:ZYQ", "ZYQ"},
+                                                                 {"quat:sideways", "sideways"},
+                                                                 {"ypr:grad", "grad"},
+                                                                 {"quat@ABC/FLU", "ABC"},
+                                                                 {"quat@mars", "mars"}};
   for (const auto& [spec, word] : rows) {
     v1::ConvertResponse response;
     grpc::Status status = Convert(Request(spec, "quat", {1, 0, 0, 0}), &response);
@@ -290,7 +289,8 @@ TEST_F(FaultMatrix, BatchOverMaxBatchIsRefusedByName) {
   v1::ConvertResponse response;
   grpc::Status status = Convert(Request("quat", "ypr", q), &response);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_THAT(status.error_message(), HasSubstr("65537 samples exceed this server's limit of 65536"));
+  EXPECT_THAT(status.error_message(),
+              HasSubstr("65537 samples exceed this server's limit of 65536"));
   // The largest allowed batch is answered whole.
   const std::vector<double> full(q.begin(), q.end() - 4);
   status = Convert(Request("quat", "ypr", full), &response);
@@ -312,9 +312,9 @@ TEST_F(FaultMatrix, MessageOverMaxMessageBytesIsResourceExhausted) {
 TEST_F(FaultMatrix, InvalidSpecChangeMidStreamEndsItAfterAnsweringTheEarlierRequests) {
   const std::vector<double> q = RandomQuaternions(50, 3);
   const Reference ref = ConvertInProcess("quat", "ypr:deg", q);
-  StreamRun run = RunStream(stub_.get(), {StreamRequest(1, q, "quat", "ypr:deg"),
-                                          StreamRequest(2, q), StreamRequest(3, q, "", "euler:ZYQ"),
-                                          StreamRequest(4, q)});
+  StreamRun run =
+      RunStream(stub_.get(), {StreamRequest(1, q, "quat", "ypr:deg"), StreamRequest(2, q),
+                              StreamRequest(3, q, "", "euler:ZYQ"), StreamRequest(4, q)});
   EXPECT_EQ(run.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(run.status.error_message(), HasSubstr("request sequence 3"));
   EXPECT_THAT(run.status.error_message(), HasSubstr("ZYQ"));
@@ -398,7 +398,8 @@ TEST_F(FaultMatrix, GarbageBytesMidStreamEndItAfterTheGoodRequestsAreAnswered) {
   std::vector<grpc::Slice> slices;
   ASSERT_TRUE(first.Dump(&slices).ok());
   std::string bytes;
-  for (const grpc::Slice& s : slices) bytes.append(reinterpret_cast<const char*>(s.begin()), s.size());
+  for (const grpc::Slice& s : slices)
+    bytes.append(reinterpret_cast<const char*>(s.begin()), s.size());
   ASSERT_TRUE(answered.ParseFromString(bytes));
   EXPECT_EQ(answered.sequence(), 1u);
   std::fprintf(stderr, "garbage mid-stream: %d %s\n", static_cast<int>(status.error_code()),
@@ -508,8 +509,8 @@ bool WaitForLine(int fd, const std::string& want, absl::Duration timeout) {
 
 // A new stream is admitted and answered (false if refused, e.g. by --max_streams).
 grpc::Status TryOneStream(v1::OrientService::Stub* stub) {
-  StreamRun run = RunStream(stub, {StreamRequest(1, {1, 0, 0, 0}, "quat", "ypr")},
-                            absl::Seconds(10));
+  StreamRun run =
+      RunStream(stub, {StreamRequest(1, {1, 0, 0, 0}, "quat", "ypr")}, absl::Seconds(10));
   if (run.status.ok() && run.responses.size() != 1) {
     return grpc::Status(grpc::StatusCode::DATA_LOSS, "no response");
   }
@@ -550,8 +551,8 @@ TEST_F(FaultMatrix, ClientThatVanishesFreesItsStream) {
 TEST(FaultMatrixChild, HoldsAStreamUntilKilled) {
   const char* address = std::getenv(kChildAddressEnv);
   if (address == nullptr) GTEST_SKIP() << "only run by ClientThatVanishesFreesItsStream";
-  auto stub = v1::OrientService::NewStub(
-      grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
+  auto stub =
+      v1::OrientService::NewStub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
   grpc::ClientContext context;
   SetDeadline(&context);
   std::unique_ptr<Stream> stream = stub->ConvertStream(&context);
@@ -573,7 +574,8 @@ TEST_F(FaultMatrix, AThousandConcurrentStreamsAreAllAnswered) {
     std::unique_ptr<Stream> stream;
   };
   std::vector<std::unique_ptr<v1::OrientService::Stub>> stubs;
-  for (int c = 0; c < kChannels; ++c) stubs.push_back(v1::OrientService::NewStub(server_->NewChannel()));
+  for (int c = 0; c < kChannels; ++c)
+    stubs.push_back(v1::OrientService::NewStub(server_->NewChannel()));
   std::vector<std::unique_ptr<Open>> streams;
   for (int s = 0; s < kChannels * kPerChannel; ++s) {
     auto open = std::make_unique<Open>();
@@ -679,9 +681,8 @@ TEST_F(FaultMatrix, IdleStreamStuckOnAClientThatDoesNotReadIsCancelled) {
   while (stream->Read(&response)) EXPECT_EQ(response.sequence(), static_cast<uint64_t>(++read));
   grpc::Status status = stream->Finish();
   EXPECT_EQ(status.error_code(), grpc::StatusCode::CANCELLED) << status.error_message();
-  std::fprintf(stderr, "stuck writer: %d requests written, %d answers read, then %d %s\n",
-               written, read, static_cast<int>(status.error_code()),
-               status.error_message().c_str());
+  std::fprintf(stderr, "stuck writer: %d requests written, %d answers read, then %d %s\n", written,
+               read, static_cast<int>(status.error_code()), status.error_message().c_str());
   ExpectServing();
 }
 
@@ -690,8 +691,8 @@ TEST_F(FaultMatrix, DeadlineShorterThanTheWorkIsDeadlineExceeded) {
   std::vector<double> m;
   for (int i = 0; i < 65536; ++i) m.insert(m.end(), {1, 0.01, 0, -0.01, 1, 0, 0, 0, 1});
   v1::ConvertResponse response;
-  grpc::Status status =
-      Convert(Request("matrix:orthonormalize", "euler:ZXZ:deg", m), &response, absl::Milliseconds(1));
+  grpc::Status status = Convert(Request("matrix:orthonormalize", "euler:ZXZ:deg", m), &response,
+                                absl::Milliseconds(1));
   EXPECT_EQ(status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << status.error_message();
   // A stream whose deadline passes while it is open.
   grpc::ClientContext context;
@@ -808,7 +809,8 @@ TEST_F(FaultMatrix, SigtermUnderLoadLosesNothingAcknowledged) {
       EXPECT_TRUE(ends[s].ok()) << "stream " << s << ": " << ends[s];
       EXPECT_EQ(answered[s], sent[s]) << "stream " << s;
     } else {
-      EXPECT_EQ(ends[s].code(), absl::StatusCode::kUnavailable) << "stream " << s << ": " << ends[s];
+      EXPECT_EQ(ends[s].code(), absl::StatusCode::kUnavailable)
+          << "stream " << s << ": " << ends[s];
       // orientd's own message, unless the client, still writing, saw the connection close
       // before it read the trailers (gRPC then reports the transport's error).
       EXPECT_THAT(std::string(ends[s].message()),

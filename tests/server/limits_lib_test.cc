@@ -1,5 +1,5 @@
-// The pieces of orient/server/limits.h, orient/server/listener_watch.h and the registry's stream limit,
-// without a running orientd.
+// The pieces of orient/server/limits.h, orient/server/listener_watch.h and the registry's stream
+// limit, without a running orientd.
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/resource.h>
@@ -56,7 +56,8 @@ TEST(RaiseOpenFileLimit, RaisesTheSoftLimitToTheHardOne) {
   rlimit after;
   ASSERT_EQ(getrlimit(RLIMIT_NOFILE, &after), 0);
   EXPECT_EQ(after.rlim_cur, after.rlim_max) << line;
-  EXPECT_THAT(line, HasSubstr(absl::StrCat("soft limit ", before.rlim_cur, " -> ", after.rlim_max)));
+  EXPECT_THAT(line,
+              HasSubstr(absl::StrCat("soft limit ", before.rlim_cur, " -> ", after.rlim_max)));
   // An explicit value, and one above the hard limit (clamped).
   RaiseOpenFileLimit(256);
   ASSERT_EQ(getrlimit(RLIMIT_NOFILE, &after), 0);
@@ -107,7 +108,7 @@ TEST(ProbeListener, ServerThatAcceptsAndAnswersIsAlive) {
   std::thread server([fd] {
     const int c = accept(fd, nullptr, nullptr);
     char buf[64];
-    recv(c, buf, sizeof(buf), 0);  // the preface
+    recv(c, buf, sizeof(buf), 0);                      // the preface
     send(c, "\0\0\0\x04\0\0\0\0\0", 9, MSG_NOSIGNAL);  // an empty SETTINGS frame
     close(c);
   });

@@ -110,8 +110,7 @@ TEST(Limits, DescriptorExhaustionEndsServingOrExitsWithStatus3) {
     EXPECT_THAT(after, HasSubstr("CVE-2023-4785"));
     RecordProperty("outcome", "exited 3");
   } else {
-    ASSERT_EQ(exit_code.status().code(), absl::StatusCode::kDeadlineExceeded)
-        << exit_code.status();
+    ASSERT_EQ(exit_code.status().code(), absl::StatusCode::kDeadlineExceeded) << exit_code.status();
     absl::StatusOr<int> health = CheckHealth((*server)->NewChannel().get(), "", absl::Seconds(5));
     ASSERT_TRUE(health.ok()) << "orientd is up but does not accept: " << health.status();
     EXPECT_EQ(*health, 1);
@@ -176,8 +175,8 @@ TEST(Limits, SlowConsumerCannotGrowServerMemory) {
   // response already sent, not what is held. This orientd gets a small quarantine instead.
   const char* inherited = std::getenv("ASAN_OPTIONS");
   const std::string saved = inherited == nullptr ? "" : inherited;
-  setenv("ASAN_OPTIONS", absl::StrCat(saved, saved.empty() ? "" : ":",
-                                      "quarantine_size_mb=4").c_str(), 1);
+  setenv("ASAN_OPTIONS",
+         absl::StrCat(saved, saved.empty() ? "" : ":", "quarantine_size_mb=4").c_str(), 1);
   absl::StatusOr<std::unique_ptr<OrientdProcess>> server = OrientdProcess::Start();
   if (inherited == nullptr) {
     unsetenv("ASAN_OPTIONS");
@@ -251,8 +250,8 @@ TEST(Limits, SlowConsumerCannotGrowServerMemory) {
   std::fprintf(stderr,
                "slow consumer: the client wrote %.1f MiB of %.0f MiB tried before flow control "
                "held it; orientd RSS %.1f MiB before, peak %.1f MiB (+%.1f MiB)\n",
-               sent / 1048576.0, kTryBytes / 1048576.0, baseline / 1048576.0,
-               peak / 1048576.0, growth / 1048576.0);
+               sent / 1048576.0, kTryBytes / 1048576.0, baseline / 1048576.0, peak / 1048576.0,
+               growth / 1048576.0);
   RecordProperty("client_wrote_bytes", static_cast<int>(sent));
   RecordProperty("rss_growth_bytes", static_cast<int>(growth));
   EXPECT_LT(sent, kTryBytes / 4) << "flow control never held the writer";

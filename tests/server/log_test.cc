@@ -1,11 +1,12 @@
-// LogEvent and LogValue (orient/server/log.h): one key=value line per event, values quoted only when
-// they must be.
+// LogEvent and LogValue (orient/server/log.h): one key=value line per event, values quoted only
+// when they must be.
+#include "orient/server/log.h"
+
 #include <string>
 
 #include "absl/time/time.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "orient/server/log.h"
 
 namespace orient::server {
 namespace {

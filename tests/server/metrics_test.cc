@@ -1,17 +1,19 @@
-// Metrics and MetricsServer (orient/server/metrics.h) without a gRPC server: what the service records
-// is what the registry exposes, in Prometheus' text format; the HTTP server's address rules.
+// Metrics and MetricsServer (orient/server/metrics.h) without a gRPC server: what the service
+// records is what the registry exposes, in Prometheus' text format; the HTTP server's address
+// rules.
+#include "orient/server/metrics.h"
+
+#include <prometheus/registry.h>
+#include <prometheus/text_serializer.h>
+
 #include <memory>
 #include <string>
 
-#include <prometheus/text_serializer.h>
-#include <prometheus/registry.h>
-
 #include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
-#include "orient/core/convert.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "orient/server/metrics.h"
+#include "orient/core/convert.h"
 
 namespace orient::server {
 namespace {

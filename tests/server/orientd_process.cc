@@ -1,6 +1,8 @@
 #include "tests/server/orientd_process.h"
 
 #include <fcntl.h>
+#include <grpcpp/generic/generic_stub.h>
+#include <grpcpp/support/byte_buffer.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
@@ -10,9 +12,6 @@
 #include <cerrno>
 #include <cstring>
 #include <utility>
-
-#include <grpcpp/generic/generic_stub.h>
-#include <grpcpp/support/byte_buffer.h>
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
@@ -184,9 +183,9 @@ absl::StatusOr<std::unique_ptr<OrientdProcess>> OrientdProcess::Start(
     absl::StatusOr<int> health = CheckHealth(channel.get(), "", absl::Seconds(2));
     if (health.ok() && *health == 1) break;
     if (absl::Now() > deadline) {
-      return absl::DeadlineExceededError(
-          absl::StrCat("orientd at ", process->address_, " not SERVING in time: ",
-                       health.ok() ? absl::StrCat("status ", *health) : health.status().ToString()));
+      return absl::DeadlineExceededError(absl::StrCat(
+          "orientd at ", process->address_, " not SERVING in time: ",
+          health.ok() ? absl::StrCat("status ", *health) : health.status().ToString()));
     }
     absl::SleepFor(absl::Milliseconds(50));
   }
@@ -226,8 +225,8 @@ absl::StatusOr<int> OrientdProcess::WaitForExit(absl::Duration timeout) {
     if (r == pid_) {
       exited_ = true;
       if (WIFEXITED(status)) return WEXITSTATUS(status);
-      return absl::InternalError(
-          absl::StrCat("orientd was killed by signal ", WIFSIGNALED(status) ? WTERMSIG(status) : -1));
+      return absl::InternalError(absl::StrCat("orientd was killed by signal ",
+                                              WIFSIGNALED(status) ? WTERMSIG(status) : -1));
     }
     if (r < 0 && errno != EINTR) {
       return absl::InternalError(absl::StrCat("waitpid: ", std::strerror(errno)));
@@ -256,15 +255,14 @@ absl::StatusOr<int> CheckHealth(grpc::Channel* channel, const std::string& servi
   grpc::ByteBuffer response;
   grpc::Status status;
   absl::Notification done;
-  stub.UnaryCall(&context, "/grpc.health.v1.Health/Check", grpc::StubOptions(), &request,
-                 &response, [&](grpc::Status s) {
+  stub.UnaryCall(&context, "/grpc.health.v1.Health/Check", grpc::StubOptions(), &request, &response,
+                 [&](grpc::Status s) {
                    status = std::move(s);
                    done.Notify();
                  });
   done.WaitForNotification();
   if (!status.ok()) {
-    return absl::Status(static_cast<absl::StatusCode>(status.error_code()),
-                        status.error_message());
+    return absl::Status(static_cast<absl::StatusCode>(status.error_code()), status.error_message());
   }
   // HealthCheckResponse { ServingStatus status = 1; }
   absl::string_view in;
@@ -310,7 +308,8 @@ absl::StatusOr<std::vector<std::string>> ListServicesByReflection(grpc::Channel*
   while (cq.Next(&tag, &ok)) {
   }
   if (!read_ok) {
-    return absl::UnavailableError(absl::StrCat("reflection: no response: ", status.error_message()));
+    return absl::UnavailableError(
+        absl::StrCat("reflection: no response: ", status.error_message()));
   }
   // ServerReflectionResponse { ListServiceResponse list_services_response = 6; }
   // ListServiceResponse { repeated ServiceResponse service = 1; } ServiceResponse { name = 1; }

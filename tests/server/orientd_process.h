@@ -14,13 +14,12 @@
 #ifndef ORIENT_TESTS_SERVER_ORIENTD_PROCESS_H_
 #define ORIENT_TESTS_SERVER_ORIENTD_PROCESS_H_
 
+#include <grpcpp/grpcpp.h>
 #include <sys/types.h>
 
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <grpcpp/grpcpp.h>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -36,8 +35,8 @@ class OrientdProcess {
   // `credentials` (for a server started with --tls_cert) are those of NewChannel(); null:
   // plaintext.
   static absl::StatusOr<std::unique_ptr<OrientdProcess>> Start(
-      const std::vector<std::string>& extra_flags = {},
-      absl::Duration timeout = absl::Seconds(20), const std::string& stderr_path = "",
+      const std::vector<std::string>& extra_flags = {}, absl::Duration timeout = absl::Seconds(20),
+      const std::string& stderr_path = "",
       std::shared_ptr<grpc::ChannelCredentials> credentials = nullptr);
   static absl::StatusOr<std::unique_ptr<OrientdProcess>> Start(
       const std::vector<std::string>& extra_flags, absl::Duration timeout,

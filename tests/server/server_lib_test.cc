@@ -7,9 +7,9 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/synchronization/mutex.h"
-#include "orient/core/spec.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "orient/core/spec.h"
 #include "orient/server/convert_call.h"
 #include "orient/server/converter_cache.h"
 #include "orient/server/proto_convert.h"
@@ -272,8 +272,7 @@ TEST(ToGrpcStatus, KeepsCodeAndMessage) {
   grpc::Status s = ToGrpcStatus(absl::InvalidArgumentError("from: unknown option 'degs'"));
   EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_EQ(s.error_message(), "from: unknown option 'degs'");
-  EXPECT_EQ(ToGrpcStatus(absl::UnavailableError("x")).error_code(),
-            grpc::StatusCode::UNAVAILABLE);
+  EXPECT_EQ(ToGrpcStatus(absl::UnavailableError("x")).error_code(), grpc::StatusCode::UNAVAILABLE);
   EXPECT_EQ(ToGrpcStatus(absl::ResourceExhaustedError("x")).error_code(),
             grpc::StatusCode::RESOURCE_EXHAUSTED);
   EXPECT_EQ(ToGrpcStatus(absl::Status(static_cast<absl::StatusCode>(42), "odd")).error_code(),

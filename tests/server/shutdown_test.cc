@@ -17,8 +17,7 @@
 namespace orient::server_testing {
 namespace {
 
-using Stream =
-    grpc::ClientReaderWriter<v1::ConvertStreamRequest, v1::ConvertStreamResponse>;
+using Stream = grpc::ClientReaderWriter<v1::ConvertStreamRequest, v1::ConvertStreamResponse>;
 
 v1::ConvertStreamRequest Request(uint64_t sequence, const std::vector<double>& in,
                                  bool with_specs) {
@@ -40,8 +39,7 @@ struct OpenStream {
 // Opens `n` streams, each answered once (so the server has surely started them), then sends
 // `pending` more requests on each without reading their answers.
 std::vector<std::unique_ptr<OpenStream>> OpenStreams(v1::OrientService::Stub* stub, int n,
-                                                     int pending,
-                                                     const std::vector<double>& q) {
+                                                     int pending, const std::vector<double>& q) {
   std::vector<std::unique_ptr<OpenStream>> streams;
   for (int s = 0; s < n; ++s) {
     auto open = std::make_unique<OpenStream>();

@@ -177,7 +177,8 @@ TEST_F(StreamOptionsTest, YawSweepingThroughPlusMinus180Unwraps) {
   ASSERT_TRUE(plain.status.ok());
   const Joined p = Join(plain);
   double biggest = 0;
-  for (int i = 1; i < n; ++i) biggest = std::max(biggest, std::abs(p.values[3 * i] - p.values[3 * (i - 1)]));
+  for (int i = 1; i < n; ++i)
+    biggest = std::max(biggest, std::abs(p.values[3 * i] - p.values[3 * (i - 1)]));
   EXPECT_GT(biggest, 359);
 }
 
@@ -246,8 +247,8 @@ TEST_F(StreamOptionsTest, ResamplingAConstantRateRotationIsExactOnTheGrid) {
     ASSERT_EQ(j.times[i], (first_k + static_cast<int64_t>(i)) * 10'000'000);
     const Quat want = analytic(j.times[i]);
     const Quat got = At(j.values, i);
-    const double sign = got[0] * want[0] + got[1] * want[1] + got[2] * want[2] +
-                                    got[3] * want[3] < 0 ? -1 : 1;
+    const double sign =
+        got[0] * want[0] + got[1] * want[1] + got[2] * want[2] + got[3] * want[3] < 0 ? -1 : 1;
     for (int c = 0; c < 4; ++c) {
       EXPECT_NEAR(sign * got[c], want[c], kExactTolerance) << "grid " << j.times[i] << " c " << c;
     }
@@ -444,13 +445,14 @@ TEST_F(StreamOptionsTest, BadOptionsEndTheStreamWithInvalidArgument) {
     Options o = Make(false, 0, -1);
     StreamRun run = RunStream(stub_.get(), {Request(1, {}, {}, "quat", "quat", &o)});
     EXPECT_EQ(run.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-    EXPECT_THAT(run.status.error_message(), HasSubstr("options.max_gap_ns: -1 is not 0 (no limit) or more"));
+    EXPECT_THAT(run.status.error_message(),
+                HasSubstr("options.max_gap_ns: -1 is not 0 (no limit) or more"));
   }
   {
     // Resampling without timestamps names what is missing.
     Options o = Make(false, 10, 0);
-    StreamRun run = RunStream(stub_.get(), {Request(1, {}, {}, "quat", "quat", &o),
-                                            Request(2, {1, 0, 0, 0})});
+    StreamRun run =
+        RunStream(stub_.get(), {Request(1, {}, {}, "quat", "quat", &o), Request(2, {1, 0, 0, 0})});
     EXPECT_EQ(run.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
     EXPECT_THAT(run.status.error_message(), HasSubstr("request sequence 2"));
     EXPECT_THAT(run.status.error_message(), HasSubstr("batch.timestamps_ns"));

@@ -17,8 +17,7 @@ using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
 v1::ConvertStreamRequest Request(uint64_t sequence, const char* from, const char* to,
-                                 std::vector<double> values = {},
-                                 std::vector<int64_t> times = {}) {
+                                 std::vector<double> values = {}, std::vector<int64_t> times = {}) {
   v1::ConvertStreamRequest r;
   r.set_sequence(sequence);
   if (from != nullptr) r.mutable_from()->set_text(from);
@@ -45,8 +44,8 @@ TEST_F(StreamSessionTest, FirstRequestMustSetBothSpecs) {
 }
 
 TEST_F(StreamSessionTest, AnswersEachRequestWithItsSequenceConversionAndSummary) {
-  ASSERT_TRUE(session_.Handle(Request(10, "quat@ned", "ypr:deg@ros", {1, 0, 0, 0}), &response_)
-                  .ok());
+  ASSERT_TRUE(
+      session_.Handle(Request(10, "quat@ned", "ypr:deg@ros", {1, 0, 0, 0}), &response_).ok());
   EXPECT_TRUE(session_.started());
   EXPECT_EQ(response_.sequence(), 10u);
   EXPECT_EQ(response_.conversion().from(), "quat@ned");
@@ -57,9 +56,8 @@ TEST_F(StreamSessionTest, AnswersEachRequestWithItsSequenceConversionAndSummary)
   EXPECT_EQ(response_.summary().samples_in(), 1);
 
   // A later request without specs: no ConversionInfo, the running summary, this batch's counts.
-  ASSERT_TRUE(session_.Handle(Request(11, nullptr, nullptr, {1, 0, 0, 0, 0, 0, 0, 0}),
-                              &response_)
-                  .ok());
+  ASSERT_TRUE(
+      session_.Handle(Request(11, nullptr, nullptr, {1, 0, 0, 0, 0, 0, 0, 0}), &response_).ok());
   EXPECT_EQ(response_.sequence(), 11u);
   EXPECT_FALSE(response_.has_conversion());
   EXPECT_EQ(response_.summary().samples_in(), 3);
@@ -68,16 +66,15 @@ TEST_F(StreamSessionTest, AnswersEachRequestWithItsSequenceConversionAndSummary)
   EXPECT_EQ(session_.last_batch().errors(), 1);
   ASSERT_EQ(response_.result().errors_size(), 1);
   EXPECT_EQ(response_.result().errors(0).index(), 1u);
-  EXPECT_EQ(response_.result().errors(0).code(),
-            v1::SAMPLE_ERROR_CODE_QUATERNION_NORM_TOO_SMALL);
+  EXPECT_EQ(response_.result().errors(0).code(), v1::SAMPLE_ERROR_CODE_QUATERNION_NORM_TOO_SMALL);
   EXPECT_EQ(session_.requests(), 2);
 }
 
 TEST_F(StreamSessionTest, ASpecChangeKeepsTheOtherSide) {
   ASSERT_TRUE(session_.Handle(Request(0, "quat", "ypr:deg"), &response_).ok());
-  ASSERT_TRUE(session_.Handle(Request(1, "rotvec", nullptr, {0, 0, 3.14159265358979 / 2}),
-                              &response_)
-                  .ok());
+  ASSERT_TRUE(
+      session_.Handle(Request(1, "rotvec", nullptr, {0, 0, 3.14159265358979 / 2}), &response_)
+          .ok());
   EXPECT_EQ(response_.conversion().from(), "rotvec");
   EXPECT_EQ(response_.conversion().to(), "ypr:deg");
   ASSERT_EQ(response_.result().values_size(), 3);

@@ -44,8 +44,7 @@ Reference ConvertInProcess(absl::string_view from, absl::string_view to,
   const int n = static_cast<int>(values.size()) / c->input_width();
   ref.values.resize(static_cast<size_t>(n) * c->output_width());
   ref.status.resize(n);
-  absl::Status s =
-      c->ConvertBatch(values, absl::MakeSpan(ref.values), absl::MakeSpan(ref.status));
+  absl::Status s = c->ConvertBatch(values, absl::MakeSpan(ref.values), absl::MakeSpan(ref.status));
   EXPECT_TRUE(s.ok()) << s;
   return ref;
 }
@@ -68,8 +67,8 @@ Reference ConvertInProcess(absl::string_view from, absl::string_view to,
     const bool same = std::isnan(want) ? std::isnan(got) : std::abs(got - want) <= kValueTolerance;
     if (!same) {
       return ::testing::AssertionFailure()
-             << label << ": sample " << i / output_width << " value " << i % output_width
-             << " is " << got << ", reference " << want;
+             << label << ": sample " << i / output_width << " value " << i % output_width << " is "
+             << got << ", reference " << want;
     }
   }
   if (gimbal_flags) {
@@ -89,8 +88,7 @@ Reference ConvertInProcess(absl::string_view from, absl::string_view to,
   for (int i = 0; i < n; ++i) {
     if (ref.status[i].ok()) continue;
     if (e >= result.errors_size() || static_cast<int>(result.errors(e).index()) != i) {
-      return ::testing::AssertionFailure()
-             << label << ": no error for rejected sample " << i;
+      return ::testing::AssertionFailure() << label << ": no error for rejected sample " << i;
     }
     if (result.errors(e).message().empty()) {
       return ::testing::AssertionFailure() << label << ": empty message for sample " << i;
@@ -105,8 +103,7 @@ Reference ConvertInProcess(absl::string_view from, absl::string_view to,
 }
 
 StreamRun RunStream(v1::OrientService::Stub* stub,
-                    const std::vector<v1::ConvertStreamRequest>& requests,
-                    absl::Duration timeout) {
+                    const std::vector<v1::ConvertStreamRequest>& requests, absl::Duration timeout) {
   StreamRun run;
   grpc::ClientContext context;
   SetDeadline(&context, timeout);

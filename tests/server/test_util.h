@@ -3,6 +3,8 @@
 #ifndef ORIENT_TESTS_SERVER_TEST_UTIL_H_
 #define ORIENT_TESTS_SERVER_TEST_UTIL_H_
 
+#include <grpcpp/grpcpp.h>
+
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -10,13 +12,11 @@
 #include <string>
 #include <vector>
 
-#include <grpcpp/grpcpp.h>
-
 #include "absl/strings/string_view.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
-#include "orient/core/convert.h"
 #include "gtest/gtest.h"
+#include "orient/core/convert.h"
 #include "orient/v1/orient_service.grpc.pb.h"
 #include "tests/server/orientd_process.h"
 

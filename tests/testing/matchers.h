@@ -24,10 +24,10 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/string_view.h"
-#include "orient/core/euler.h"
-#include "orient/core/quaternion.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "orient/core/euler.h"
+#include "orient/core/quaternion.h"
 
 namespace orient::testing {
 

@@ -22,8 +22,8 @@
 #include "Eigen/SVD"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
-#include "orient/core/quaternion.h"
 #include "gtest/gtest.h"
+#include "orient/core/quaternion.h"
 #include "tests/testing/matchers.h"
 #include "tests/testing/random.h"
 

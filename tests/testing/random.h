@@ -16,8 +16,8 @@
 #include <random>
 #include <string>
 
-#include "orient/core/quaternion.h"
 #include "gtest/gtest.h"
+#include "orient/core/quaternion.h"
 
 namespace orient::testing {
 

@@ -15,9 +15,9 @@
 #include "absl/status/status.h"
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
-#include "absl/strings/strip.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "absl/strings/strip.h"
 #include "absl/synchronization/mutex.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
@@ -34,9 +34,9 @@ namespace {
 // One input line that reached a batch.
 struct Row {
   int64_t line = 0;
-  std::string time;   // the time field (time_column only)
+  std::string time;     // the time field (time_column only)
   int64_t time_ns = 0;  // the time as a timestamp (SendsTimestamps only)
-  std::string error;  // non-empty: rejected here, so not sent
+  std::string error;    // non-empty: rejected here, so not sent
 };
 
 // What was sent in one request: its rows in input order. The rows without an error are the
@@ -150,8 +150,8 @@ class Feeder {
       row.time = std::move(parsed_.time);
       absl::Status timed = absl::OkStatus();
       if (timestamps_) {
-        timed = ParseTime(row.time, options_.time_unit.value_or(TimeUnit::kNanoseconds),
-                          &row.time_ns);
+        timed =
+            ParseTime(row.time, options_.time_unit.value_or(TimeUnit::kNanoseconds), &row.time_ns);
       }
       if (!timed.ok()) {
         row.error = absl::StrCat("field 1 (time): ", timed.message());
@@ -433,8 +433,8 @@ class ResponseWriter {
     for (int j = 0; j < outputs; ++j) {
       if (stopped_ && result.timestamps_ns(j) > last_good_ns_) break;
       if (flags && result.gimbal_lock(j)) ++tally_.gimbal;
-      WriteValues(options_.time_column ? FormatTime(result.timestamps_ns(j), unit_) : "",
-                  result, j);
+      WriteValues(options_.time_column ? FormatTime(result.timestamps_ns(j), unit_) : "", result,
+                  j);
     }
   }
 

@@ -107,17 +107,17 @@ void AppendFrames(const v1::DescribeResponse& d, std::string* s) {
 void AppendLimits(const v1::DescribeResponse& d, std::string* s) {
   if (d.has_limits()) {
     const v1::Limits& l = d.limits();
-    absl::StrAppend(s, "\nLimits: at most ", l.max_batch_samples(),
-                    " samples per batch, messages up to ", l.max_message_bytes(), " bytes; ",
-                    l.max_streams() > 0 ? absl::StrCat("at most ", l.max_streams(), " streams")
-                                        : std::string("no stream limit"),
-                    ", ",
-                    l.stream_idle_timeout_ms() > 0
-                        ? absl::StrCat("idle streams ended after ",
-                                       absl::FormatDuration(
-                                           absl::Milliseconds(l.stream_idle_timeout_ms())))
-                        : std::string("idle streams kept"),
-                    "\n");
+    absl::StrAppend(
+        s, "\nLimits: at most ", l.max_batch_samples(), " samples per batch, messages up to ",
+        l.max_message_bytes(), " bytes; ",
+        l.max_streams() > 0 ? absl::StrCat("at most ", l.max_streams(), " streams")
+                            : std::string("no stream limit"),
+        ", ",
+        l.stream_idle_timeout_ms() > 0
+            ? absl::StrCat("idle streams ended after ",
+                           absl::FormatDuration(absl::Milliseconds(l.stream_idle_timeout_ms())))
+            : std::string("idle streams kept"),
+        "\n");
   }
   if (d.has_tolerances()) {
     const v1::Tolerances& t = d.tolerances();

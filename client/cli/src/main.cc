@@ -124,8 +124,8 @@ const std::vector<Subcommand>& Subcommands() {
        "Times (--time_column) must then increase; a row whose time does not is a bad row. The\n"
        "stream's summary (samples in/out, errors by kind, gimbal-locked, gaps) ends stderr.",
        {"server", "lb", "from", "to", "input", "output", "time_column", "time_unit", "continuous",
-        "resample_hz", "max_gap", "header", "on_error", "batch_size", "stream_timeout",
-        "source_id", "progress", TLS_AND_TOKEN_FLAGS},
+        "resample_hz", "max_gap", "header", "on_error", "batch_size", "stream_timeout", "source_id",
+        "progress", TLS_AND_TOKEN_FLAGS},
        "  # PX4 attitude (NED/FRD, w x y z) to ROS roll/pitch/yaw in degrees:\n"
        "  orient convert --from=quat@ned --to=rpy:deg@ros --time_column < attitude.csv\n"
        "  # Unity quaternions (x y z w) to ROS quaternions, skipping bad rows:\n"

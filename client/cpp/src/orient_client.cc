@@ -61,12 +61,11 @@ absl::StatusOr<std::string> LbServiceConfig(absl::string_view lb) {
   if (lb == "round_robin") {
     // Health checks too: a server shutting down turns NOT_SERVING first, and round_robin
     // stops picking it before it refuses calls (orientd --shutdown_delay).
-    return std::string(
-        R"({"loadBalancingConfig":[{"round_robin":{}}],)"
-        R"("healthCheckConfig":{"serviceName":"orient.v1.OrientService"}})");
+    return std::string(R"({"loadBalancingConfig":[{"round_robin":{}}],)"
+                       R"("healthCheckConfig":{"serviceName":"orient.v1.OrientService"}})");
   }
-  return absl::InvalidArgumentError(absl::StrCat(
-      "load-balancing policy '", lb, "' is not one of ", absl::StrJoin(kLbPolicies, ", ")));
+  return absl::InvalidArgumentError(absl::StrCat("load-balancing policy '", lb, "' is not one of ",
+                                                 absl::StrJoin(kLbPolicies, ", ")));
 }
 
 absl::StatusOr<OrientClient> OrientClient::Create(absl::string_view target,

@@ -90,9 +90,9 @@ ORIENT_KERNEL bool AnySet(const double* flags, int n) {
 // Tait–Bryan (i, j, k) in the intrinsic form; alpha, gamma are the values at offsets oa, og.
 template <bool kAlphaFirst>
 ORIENT_INLINE void DecodeEulerTaitBryan(const double* __restrict in, int n, double scale,
-                                        double eps, double* __restrict qi,
-                                        double* __restrict qj, double* __restrict qk,
-                                        double* __restrict qw, double* __restrict slow) {
+                                        double eps, double* __restrict qi, double* __restrict qj,
+                                        double* __restrict qk, double* __restrict qw,
+                                        double* __restrict slow) {
   constexpr int oa = kAlphaFirst ? 0 : 2, og = kAlphaFirst ? 2 : 0;
   for (int l = 0; l < n; ++l) {
     const double ha = in[3 * l + oa] * scale / 2, hb = in[3 * l + 1] * scale / 2;
@@ -111,9 +111,9 @@ ORIENT_INLINE void DecodeEulerTaitBryan(const double* __restrict in, int n, doub
   }
 }
 
-ORIENT_KERNEL void DecodeEulerTaitBryanLoop(const double* in, int n, bool alpha_first,
-                                            double scale, double eps, double* qi, double* qj,
-                                            double* qk, double* qw, double* slow) {
+ORIENT_KERNEL void DecodeEulerTaitBryanLoop(const double* in, int n, bool alpha_first, double scale,
+                                            double eps, double* qi, double* qj, double* qk,
+                                            double* qw, double* slow) {
   if (alpha_first) {
     DecodeEulerTaitBryan<true>(in, n, scale, eps, qi, qj, qk, qw, slow);
   } else {
@@ -123,8 +123,8 @@ ORIENT_KERNEL void DecodeEulerTaitBryanLoop(const double* in, int n, bool alpha_
 
 // Proper (i, j, i) in the intrinsic form; q3 is the third axis' component.
 template <bool kAlphaFirst>
-ORIENT_INLINE void DecodeEulerProper(const double* __restrict in, int n, double scale,
-                                     double eps, double* __restrict qi, double* __restrict qj,
+ORIENT_INLINE void DecodeEulerProper(const double* __restrict in, int n, double scale, double eps,
+                                     double* __restrict qi, double* __restrict qj,
                                      double* __restrict q3, double* __restrict qw,
                                      double* __restrict slow) {
   constexpr int oa = kAlphaFirst ? 0 : 2, og = kAlphaFirst ? 2 : 0;
@@ -145,9 +145,9 @@ ORIENT_INLINE void DecodeEulerProper(const double* __restrict in, int n, double 
   }
 }
 
-ORIENT_KERNEL void DecodeEulerProperLoop(const double* in, int n, bool alpha_first,
-                                         double scale, double eps, double* qi, double* qj,
-                                         double* q3, double* qw, double* slow) {
+ORIENT_KERNEL void DecodeEulerProperLoop(const double* in, int n, bool alpha_first, double scale,
+                                         double eps, double* qi, double* qj, double* q3, double* qw,
+                                         double* slow) {
   if (alpha_first) {
     DecodeEulerProper<true>(in, n, scale, eps, qi, qj, q3, qw, slow);
   } else {
@@ -177,8 +177,8 @@ ORIENT_KERNEL void LoadMatrices(const double* in, int n, bool colmajor, MatrixTi
 }
 
 // A rotation matrix checked (CheckMatrix) and read by Shepperd's method (MatrixToQuat).
-ORIENT_KERNEL void DecodeMatrixLoop(const MatrixTile& __restrict mt, int n,
-                                    QuatTile* __restrict t, double* __restrict slow) {
+ORIENT_KERNEL void DecodeMatrixLoop(const MatrixTile& __restrict mt, int n, QuatTile* __restrict t,
+                                    double* __restrict slow) {
   for (int l = 0; l < n; ++l) {
     const double m0 = mt.m[0][l], m1 = mt.m[1][l], m2 = mt.m[2][l], m3 = mt.m[3][l];
     const double m4 = mt.m[4][l], m5 = mt.m[5][l], m6 = mt.m[6][l], m7 = mt.m[7][l];
@@ -193,15 +193,15 @@ ORIENT_KERNEL void DecodeMatrixLoop(const MatrixTile& __restrict mt, int n,
     const double e12 = Abs(m1 * m2 + m4 * m5 + m7 * m8 - 0.0);
     const double e22 = Abs(m2 * m2 + m5 * m5 + m8 * m8 - 1.0);
     const double worst = Max(Max(Max(e00, e01), Max(e02, e11)), Max(e12, e22));
-    const double det = m0 * (m4 * m8 - m5 * m7) - m1 * (m3 * m8 - m5 * m6) +
-                       m2 * (m3 * m7 - m4 * m6);
+    const double det =
+        m0 * (m4 * m8 - m5 * m7) - m1 * (m3 * m8 - m5 * m6) + m2 * (m3 * m7 - m4 * m6);
     const bool ok = finite & (worst <= kOrthonormalTolerance) & (det >= 0);
     // Shepperd's method as MatrixToQuat: the branch on the largest of w², x², y², z².
     const double tr = m0 + m4 + m8;
     const bool c0 = (tr >= m0) & (tr >= m4) & (tr >= m8);
     const bool c1 = !c0 & (m0 >= m4) & (m0 >= m8);
     const bool c2 = !c0 & !c1 & (m4 >= m8);
-    const double rad = c0 ? 1 + tr
+    const double rad = c0   ? 1 + tr
                        : c1 ? 1 + m0 - m4 - m8
                        : c2 ? 1 - m0 + m4 - m8
                             : 1 - m0 - m4 + m8;
@@ -233,10 +233,9 @@ ORIENT_KERNEL void ConjugateLoop(int n, QuatTile* __restrict t) {
 // ---- frames ------------------------------------------------------------------------------
 
 ORIENT_KERNEL void ChangeFrameLoop(int n, const double* __restrict u0src,
-                                   const double* __restrict u1src,
-                                   const double* __restrict u2src, double s0, double s1,
-                                   double s2, double dw, double dx, double dy, double dz,
-                                   QuatTile* __restrict out) {
+                                   const double* __restrict u1src, const double* __restrict u2src,
+                                   double s0, double s1, double s2, double dw, double dx, double dy,
+                                   double dz, QuatTile* __restrict out) {
   for (int l = 0; l < n; ++l) {
     const double w = out->w[l];
     const double x = s0 * u0src[l], y = s1 * u1src[l], z = s2 * u2src[l];
@@ -273,8 +272,7 @@ ORIENT_INLINE void EncodeQuat(const QuatTile& __restrict t, int n, double vsign,
   }
 }
 
-ORIENT_KERNEL void EncodeQuatLoop(const QuatTile& t, int n, double vsign, bool xyzw,
-                                  double* out) {
+ORIENT_KERNEL void EncodeQuatLoop(const QuatTile& t, int n, double vsign, bool xyzw, double* out) {
   if (xyzw) {
     EncodeQuat<true>(t, n, vsign, out);
   } else {
@@ -323,8 +321,7 @@ ORIENT_KERNEL void EncodeMatrixLoop(const QuatTile& t, int n, double vsign, bool
   colmajor ? EncodeMatrix<true>(t, n, vsign, t3) : EncodeMatrix<false>(t, n, vsign, t3);
 }
 
-ORIENT_KERNEL void StoreTriples(const TripleTile& __restrict t3, int n,
-                                double* __restrict out) {
+ORIENT_KERNEL void StoreTriples(const TripleTile& __restrict t3, int n, double* __restrict out) {
   for (int r = 0; r < 3 * n; ++r) {
     out[3 * r] = t3.c[0][r];
     out[3 * r + 1] = t3.c[1][r];
@@ -346,7 +343,7 @@ struct EulerPlan {
   int i, j, k, third;  // intrinsic-form axes
   double eps;
   bool proper, intrinsic, degrees, reversed;
-  double vsign;        // −1 for a passive output
+  double vsign;  // −1 for a passive output
 };
 
 // QuatToEuler of kernels.h, lane by lane: the same formulas and the same order of operations,
@@ -441,8 +438,7 @@ ORIENT_KERNEL void EulerDegreesLoop(int n, double middle_lo, double middle_hi,
 
 }  // namespace
 
-int DecodeTile(const Layout& L, const double* in, int n, bool unit, QuatTile* t,
-               SampleStatus* st) {
+int DecodeTile(const Layout& L, const double* in, int n, bool unit, QuatTile* t, SampleStatus* st) {
   alignas(64) double slow[kTile];
   bool vector_path = true;
   switch (L.repr) {
@@ -460,11 +456,11 @@ int DecodeTile(const Layout& L, const double* in, int n, bool unit, QuatTile* t,
       const double scale = L.degrees ? kRadPerDeg : 1.0;
       const double eps = LeviCivita(i, j);
       if (i == k) {
-        DecodeEulerProperLoop(in, n, alpha_first, scale, eps, Component(t, i),
-                              Component(t, j), Component(t, 3 - i - j), t->w, slow);
+        DecodeEulerProperLoop(in, n, alpha_first, scale, eps, Component(t, i), Component(t, j),
+                              Component(t, 3 - i - j), t->w, slow);
       } else {
-        DecodeEulerTaitBryanLoop(in, n, alpha_first, scale, eps, Component(t, i),
-                                 Component(t, j), Component(t, k), t->w, slow);
+        DecodeEulerTaitBryanLoop(in, n, alpha_first, scale, eps, Component(t, i), Component(t, j),
+                                 Component(t, k), t->w, slow);
       }
       break;
     }

@@ -13,9 +13,9 @@
 #ifndef ORIENT_CORE_INTERNAL_BATCH_H_
 #define ORIENT_CORE_INTERNAL_BATCH_H_
 
+#include "internal/codec.h"
 #include "orient/core/convert.h"
 #include "orient/core/frames.h"
-#include "internal/codec.h"
 
 namespace orient::internal {
 
@@ -34,8 +34,7 @@ struct QuatTile {
 // sample's quaternion is the identity (so later stages stay finite). unit = false (for a
 // scale-free encoder, codec.h EncodeIsScaleFree) lets a quaternion input keep its scale, as
 // Decode does. Returns the number of bad samples, also left in t->bad.
-int DecodeTile(const Layout& L, const double* in, int n, bool unit, QuatTile* t,
-               SampleStatus* st);
+int DecodeTile(const Layout& L, const double* in, int n, bool unit, QuatTile* t, SampleStatus* st);
 
 // Turns n quaternions of the tile from one frame to another.
 void ChangeFrameTile(const FrameChange::Exact& change, int n, QuatTile* t);

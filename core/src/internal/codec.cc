@@ -16,8 +16,7 @@ Layout MakeLayout(const Spec& spec) {
   L.orthonormalize = spec.orthonormalize;
   L.passive = spec.passive;
   L.width = ValueCount(spec);
-  if (spec.representation == Representation::kYpr ||
-      spec.representation == Representation::kRpy) {
+  if (spec.representation == Representation::kYpr || spec.representation == Representation::kRpy) {
     L.repr = Representation::kEuler;
     L.axes[0] = 2, L.axes[1] = 1, L.axes[2] = 0;  // intrinsic ZYX
     L.intrinsic = true;
@@ -34,17 +33,15 @@ std::string SampleErrorText(const SampleStatus& s, const Spec& spec) {
   switch (s.error) {
     case SampleError::kNone:
       return "ok";
-    case SampleError::kNonFinite:
-    {
+    case SampleError::kNonFinite: {
       const std::vector<std::string> names = ValueNames(spec);
       const std::string name = s.value_index < names.size() ? names[s.value_index] : "?";
-      return absl::StrFormat("value %d (%s) is %g: every value must be finite",
-                             s.value_index, name, s.detail);
+      return absl::StrFormat("value %d (%s) is %g: every value must be finite", s.value_index, name,
+                             s.detail);
     }
     case SampleError::kQuaternionNormTooSmall:
-      return absl::StrFormat(
-          "quaternion norm %g is below %g: too small to normalise", s.detail,
-          kMinQuaternionNorm);
+      return absl::StrFormat("quaternion norm %g is below %g: too small to normalise", s.detail,
+                             kMinQuaternionNorm);
     case SampleError::kMatrixNotOrthonormal:
       return absl::StrFormat(
           "matrix is not orthonormal: max |MᵀM − I| = %g exceeds %g (option "
@@ -58,17 +55,16 @@ std::string SampleErrorText(const SampleStatus& s, const Spec& spec) {
     case SampleError::kMatrixDegenerate:
       return "matrix is too degenerate to orthonormalize: its nearest rotation is not unique";
     case SampleError::kZeroAxis:
-      return absl::StrFormat("axis-angle has a zero axis with angle %g%s: a non-zero angle "
-                             "needs a non-zero axis",
-                             s.detail * (degrees ? kDegPerRad : 1.0),
-                             degrees ? " deg" : " rad");
+      return absl::StrFormat(
+          "axis-angle has a zero axis with angle %g%s: a non-zero angle "
+          "needs a non-zero axis",
+          s.detail * (degrees ? kDegPerRad : 1.0), degrees ? " deg" : " rad");
     case SampleError::kTimestampOutOfOrder:
       if (s.detail == 0) {
         return "timestamp equals the previous sample's: timestamps must increase";
       }
       return absl::StrFormat(
-          "timestamp is %.0f ns before the previous sample's: timestamps must increase",
-          s.detail);
+          "timestamp is %.0f ns before the previous sample's: timestamps must increase", s.detail);
   }
   return "unknown sample error";
 }

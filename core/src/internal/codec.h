@@ -9,18 +9,18 @@
 #include <cmath>
 #include <string>
 
-#include "orient/core/convert.h"
-#include "orient/core/euler.h"
 #include "internal/kernels.h"
 #include "internal/matrix_check.h"
 #include "internal/nearest_rotation.h"
+#include "orient/core/convert.h"
+#include "orient/core/euler.h"
 #include "orient/core/spec.h"
 
 namespace orient::internal {
 
 struct Layout {
   Representation repr = Representation::kQuaternion;  // never kYpr or kRpy
-  int axes[3] = {0, 0, 0};                             // Euler only
+  int axes[3] = {0, 0, 0};                            // Euler only
   bool intrinsic = true;
   bool reversed = false;  // rpy: the values list the angles last first
   bool degrees = false;
@@ -61,8 +61,7 @@ inline double HalfSinc(double theta) {
 // square root, a division and a rounding.
 inline bool EncodeIsScaleFree(const Layout& L) {
   return L.repr == Representation::kMatrix || L.repr == Representation::kEuler ||
-         L.repr == Representation::kYpr ||
-         L.repr == Representation::kRpy;
+         L.repr == Representation::kYpr || L.repr == Representation::kRpy;
 }
 
 // The norms² a quaternion input may keep for a scale-free encoder: their squares neither
@@ -150,8 +149,7 @@ inline Quat MrpToQuat(double x, double y, double z) {
 
 // Reads one sample. Returns false (with st filled) for a bad one. unit = false: see
 // DecodeQuaternion.
-inline bool Decode(const Layout& L, const double* v, Quat* q, SampleStatus* st,
-                   bool unit = true) {
+inline bool Decode(const Layout& L, const double* v, Quat* q, SampleStatus* st, bool unit = true) {
   for (int i = 0; i < L.width; ++i) {
     if (!std::isfinite(v[i])) return Reject(st, SampleError::kNonFinite, v[i], i);
   }
@@ -208,8 +206,8 @@ inline void Encode(const Layout& L, Quat q, double* out, SampleStatus* st) {
     case Representation::kYpr:
     case Representation::kRpy: {
       double a[3];
-      st->gimbal_lock = QuatToEuler(q, L.axes[0], L.axes[1], L.axes[2], L.intrinsic,
-                                    kGimbalLockTolerance, a);
+      st->gimbal_lock =
+          QuatToEuler(q, L.axes[0], L.axes[1], L.axes[2], L.intrinsic, kGimbalLockTolerance, a);
       if (L.degrees) {
         const bool proper = L.axes[0] == L.axes[2];
         a[0] = Degrees(a[0], -180, 180);

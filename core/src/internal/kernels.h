@@ -21,10 +21,9 @@ struct Quat {
 inline Quat Conj(const Quat& q) { return {q.w, -q.x, -q.y, -q.z}; }
 
 inline Quat Mul(const Quat& a, const Quat& b) {
-  return {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z,
-          a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
-          a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
-          a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
+  return {
+      a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+      a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
 }
 
 // The canonical sign (docs/conventions.md §3): w ≥ 0; where w = 0, the first non-zero of x, y, z
@@ -49,7 +48,8 @@ inline Quat Canonical(const Quat& q) {
 inline double Norm4(double a, double b, double c, double d) {
   double n2 = a * a + b * b + c * c + d * d;
   if (n2 > 1e-290 && n2 < 1e290) return std::sqrt(n2);
-  double m = std::fmax(std::fmax(std::fabs(a), std::fabs(b)), std::fmax(std::fabs(c), std::fabs(d)));
+  double m =
+      std::fmax(std::fmax(std::fabs(a), std::fabs(b)), std::fmax(std::fabs(c), std::fabs(d)));
   if (m == 0) return 0;
   a /= m, b /= m, c /= m, d /= m;
   return m * std::sqrt(a * a + b * b + c * c + d * d);
@@ -132,8 +132,8 @@ inline int LeviCivita(int i, int j) { return (j - i + 3) % 3 == 1 ? 1 : -1; }
 // proper sequence is read off directly as
 //   w = cos(b) cos(s), q_i = cos(b) sin(s), q_j = sin(b) cos(d), ε·q_k = sin(b) sin(d)
 // with b = a2/2, s = (a1 + a3)/2, d = (a1 − a3)/2. Returns true if gimbal-locked.
-inline bool QuatToEuler(const Quat& q, int s1, int s2, int s3, bool intrinsic,
-                        double tolerance, double* out) {
+inline bool QuatToEuler(const Quat& q, int s1, int s2, int s3, bool intrinsic, double tolerance,
+                        double* out) {
   // Extrinsic (s1, s2, s3) with angles (a1, a2, a3) is intrinsic (s3, s2, s1) with
   // angles (a3, a2, a1): work in the intrinsic form.
   const int i = intrinsic ? s1 : s3;
@@ -184,8 +184,7 @@ inline bool QuatToEuler(const Quat& q, int s1, int s2, int s3, bool intrinsic,
 
 // The quaternion (not yet canonical) of angles a1, a2, a3 (radians) about the axes
 // (s1, s2, s3) of a sequence.
-inline Quat EulerToQuat(int s1, int s2, int s3, bool intrinsic, double a1, double a2,
-                        double a3) {
+inline Quat EulerToQuat(int s1, int s2, int s3, bool intrinsic, double a1, double a2, double a3) {
   const int i = intrinsic ? s1 : s3;
   const int j = s2;
   const int k = intrinsic ? s3 : s1;

@@ -82,9 +82,8 @@ bool HaveMatrixAvx512() {
   return have;
 }
 
-__attribute__((target("avx512f"))) void EncodeMatrixAvx512(const QuatTile& t, int n,
-                                                           double vsign, bool colmajor,
-                                                           double* out) {
+__attribute__((target("avx512f"))) void EncodeMatrixAvx512(const QuatTile& t, int n, double vsign,
+                                                           bool colmajor, double* out) {
   const __m512d vs = _mm512_set1_pd(vsign), one = _mm512_set1_pd(1.0);
   const __m512d two = _mm512_set1_pd(2.0);
   int l = 0;
@@ -96,8 +95,7 @@ __attribute__((target("avx512f"))) void EncodeMatrixAvx512(const QuatTile& t, in
     const __m512d xx = _mm512_mul_pd(x, x), yy = _mm512_mul_pd(y, y);
     const __m512d zz = _mm512_mul_pd(z, z);
     // ((w·w + x·x) + y·y) + z·z, as the scalar formula.
-    const __m512d n2 = _mm512_add_pd(_mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(w, w), xx), yy),
-                                     zz);
+    const __m512d n2 = _mm512_add_pd(_mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(w, w), xx), yy), zz);
     const __m512d s = _mm512_div_pd(two, n2);
     const __m512d xy = _mm512_mul_pd(x, y), xz = _mm512_mul_pd(x, z);
     const __m512d yz = _mm512_mul_pd(y, z);
@@ -122,8 +120,8 @@ __attribute__((target("avx512f"))) void EncodeMatrixAvx512(const QuatTile& t, in
     Transpose8(m, sample);
     for (int j = 0; j < 9; ++j) {
       const int l0 = kPlan.first_sample[j];
-      __m512d v = _mm512_permutex2var_pd(sample[l0], _mm512_loadu_si512(kPlan.gather[j]),
-                                         sample[l0 + 1]);
+      __m512d v =
+          _mm512_permutex2var_pd(sample[l0], _mm512_loadu_si512(kPlan.gather[j]), sample[l0 + 1]);
       v = _mm512_mask_permutexvar_pd(v, kPlan.last_mask[j], _mm512_loadu_si512(kPlan.last[j]),
                                      m[8]);
       _mm512_storeu_pd(out + 8 * j, v);

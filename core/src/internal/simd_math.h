@@ -84,7 +84,7 @@ inline double Atan2(double y, double x) {
 // sin and cos of |x| < kSinCosMaxArgument.
 inline void SinCos(double x, double* s, double* c) {
   constexpr double kTwoOverPi = 0.63661977236758138;
-  constexpr double kP1 = 1.5707963267341256;     // π/2 = kP1 + kP2 + kP3
+  constexpr double kP1 = 1.5707963267341256;  // π/2 = kP1 + kP2 + kP3
   constexpr double kP2 = 6.077100506303966e-11;
   constexpr double kP3 = 2.0222662487959506e-21;
   const double n = RoundNearest(x * kTwoOverPi);
@@ -113,8 +113,8 @@ inline void SinCos(double x, double* s, double* c) {
   // Single comparisons only: GCC 12 cannot vectorise selects on combined booleans.
   const double odd = q >= 2 ? q - 2 : q;  // 1 for quadrants 1 and 3
   const double sv = odd == 1 ? cr : sr, cv = odd == 1 ? sr : cr;
-  *s = q >= 2 ? -sv : sv;                // quadrants 2, 3
-  *c = Abs(q - 1.5) < 1 ? -cv : cv;      // quadrants 1, 2
+  *s = q >= 2 ? -sv : sv;            // quadrants 2, 3
+  *c = Abs(q - 1.5) < 1 ? -cv : cv;  // quadrants 1, 2
 }
 
 }  // namespace orient::internal

@@ -21,9 +21,8 @@
 
 // `lhs = *expr` when `expr` (an absl::StatusOr<T>) is OK; otherwise returns
 // its status. `lhs` may declare a variable: ORIENT_ASSIGN_OR_RETURN(auto q, F());
-#define ORIENT_ASSIGN_OR_RETURN(lhs, expr)                                  \
-  ORIENT_INTERNAL_ASSIGN_OR_RETURN(                                         \
-      ORIENT_INTERNAL_CONCAT(orient_statusor_, __LINE__), lhs, expr)
+#define ORIENT_ASSIGN_OR_RETURN(lhs, expr) \
+  ORIENT_INTERNAL_ASSIGN_OR_RETURN(ORIENT_INTERNAL_CONCAT(orient_statusor_, __LINE__), lhs, expr)
 
 #define ORIENT_INTERNAL_ASSIGN_OR_RETURN(statusor, lhs, expr) \
   auto statusor = (expr);                                     \

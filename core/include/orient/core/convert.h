@@ -101,11 +101,9 @@ class Converter {
   // ConvertBatch, ToQuaternions and FromQuaternions for `n` samples of a checked shape.
   void ConvertChecked(const double* in, size_t n, double* out, SampleStatus* status) const;
   void ToQuaternionsChecked(const double* in, size_t n, double* q, SampleStatus* status) const;
-  void FromQuaternionsChecked(const double* q, size_t n, double* out,
-                              SampleStatus* status) const;
+  void FromQuaternionsChecked(const double* q, size_t n, double* out, SampleStatus* status) const;
   template <typename Sink>
-  void DecodeTiles(const double* in, size_t n, SampleStatus* status, bool unit,
-                   Sink sink) const;
+  void DecodeTiles(const double* in, size_t n, SampleStatus* status, bool unit, Sink sink) const;
 
   std::shared_ptr<const Impl> impl_;
 };

@@ -10,6 +10,7 @@
 #ifndef ORIENT_CORE_ORIENT_H_
 #define ORIENT_CORE_ORIENT_H_
 
+#include "orient/base/status_macros.h"
 #include "orient/core/axis_angle.h"
 #include "orient/core/convert.h"
 #include "orient/core/euler.h"
@@ -17,6 +18,5 @@
 #include "orient/core/quaternion.h"
 #include "orient/core/rotation_matrix.h"
 #include "orient/core/spec.h"
-#include "orient/base/status_macros.h"
 
 #endif  // ORIENT_CORE_ORIENT_H_

@@ -32,9 +32,12 @@ enum class SampleError : uint8_t {
 
 // Every SampleError but kNone, in the order of the enum: what tests and tables loop over.
 inline constexpr SampleError kSampleErrors[] = {
-    SampleError::kNonFinite,         SampleError::kQuaternionNormTooSmall,
-    SampleError::kMatrixNotOrthonormal, SampleError::kMatrixReflection,
-    SampleError::kMatrixDegenerate,  SampleError::kZeroAxis,
+    SampleError::kNonFinite,
+    SampleError::kQuaternionNormTooSmall,
+    SampleError::kMatrixNotOrthonormal,
+    SampleError::kMatrixReflection,
+    SampleError::kMatrixDegenerate,
+    SampleError::kZeroAxis,
     SampleError::kTimestampOutOfOrder,
 };
 // The number of SampleError values, kNone included, for tables indexed by kind.

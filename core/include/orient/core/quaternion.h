@@ -56,9 +56,7 @@ class Quaternion {
   // Returns the Hamilton product: (a * b) rotates by b first, then by a.
   Quaternion operator*(const Quaternion& b) const;
   // Returns the 4-D dot product (the cosine of half the angle between, up to sign).
-  double Dot(const Quaternion& b) const {
-    return w_ * b.w_ + x_ * b.x_ + y_ * b.y_ + z_ * b.z_;
-  }
+  double Dot(const Quaternion& b) const { return w_ * b.w_ + x_ * b.x_ + y_ * b.y_ + z_ * b.z_; }
   // Returns R(q)·v.
   std::array<double, 3> Rotate(const std::array<double, 3>& v) const;
 

@@ -37,10 +37,10 @@ class RotationMatrix {
   // kOrthonormalTolerance or det < 0; with kNearest, a matrix so degenerate that its nearest
   // rotation is not unique. A matrix accepted under kReject is re-orthonormalised to
   // rounding, so the result is always a rotation to machine precision.
-  static absl::StatusOr<RotationMatrix> FromRowMajor(
-      absl::Span<const double> values, Orthonormalize mode = Orthonormalize::kReject);
-  static absl::StatusOr<RotationMatrix> FromColMajor(
-      absl::Span<const double> values, Orthonormalize mode = Orthonormalize::kReject);
+  static absl::StatusOr<RotationMatrix> FromRowMajor(absl::Span<const double> values,
+                                                     Orthonormalize mode = Orthonormalize::kReject);
+  static absl::StatusOr<RotationMatrix> FromColMajor(absl::Span<const double> values,
+                                                     Orthonormalize mode = Orthonormalize::kReject);
 
   // Returns R(q).
   static RotationMatrix FromQuaternion(const Quaternion& q);

@@ -54,7 +54,7 @@ enum class EulerKind : uint8_t { kIntrinsic, kExtrinsic };
 // unset differs from one set to its default: `unit = kRadians` on a quat is refused, as the
 // text `quat:rad` is.
 struct SpecFields {
-  std::optional<Representation> representation;  // required
+  std::optional<Representation> representation;   // required
   std::optional<std::array<Axis, 3>> euler_axes;  // euler only, with euler_kind
   std::optional<EulerKind> euler_kind;
   std::optional<AngleUnit> unit;

@@ -54,13 +54,19 @@ struct RepresentationInfo {
 
 // Options come in groups: a spec holds at most one word of each group, and the words of a
 // group exclude each other ("deg" and "rad" conflict).
-enum class OptionGroup : uint8_t { kUnit, kQuaternionOrder, kMatrixOrder, kOrthonormalize, kPassive };
+enum class OptionGroup : uint8_t {
+  kUnit,
+  kQuaternionOrder,
+  kMatrixOrder,
+  kOrthonormalize,
+  kPassive
+};
 
 struct OptionGroupInfo {
   OptionGroup group;
-  const char* what;   // for messages: "give one unit"
-  const char* field;  // its field in SpecFields (spec.h) and orient.v1 StructuredSpec: "unit"
-  uint16_t applies_to;     // a bit per Representation (1 << value)
+  const char* what;     // for messages: "give one unit"
+  const char* field;    // its field in SpecFields (spec.h) and orient.v1 StructuredSpec: "unit"
+  uint16_t applies_to;  // a bit per Representation (1 << value)
   const char* applies_text;  // why it does not apply elsewhere: "it holds no angle"
 };
 

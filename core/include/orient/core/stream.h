@@ -54,8 +54,8 @@ struct StreamOutput {
   // Output samples: without resampling one per input sample (a rejected one is NaN); with
   // resampling one per grid point reached.
   std::vector<double> values;
-  std::vector<int64_t> timestamps_ns;  // one per output (empty without input timestamps)
-  std::vector<uint8_t> gimbal_lock;    // one per output: 1 if locked
+  std::vector<int64_t> timestamps_ns;      // one per output (empty without input timestamps)
+  std::vector<uint8_t> gimbal_lock;        // one per output: 1 if locked
   std::vector<SampleStatus> input_status;  // one per input sample
   std::vector<Gap> gaps;                   // gaps that ended in this batch
   int output_count = 0;
@@ -98,8 +98,8 @@ class StreamConverter {
   // The two paths of Process, for a batch of n samples whose shape is checked.
   void ConvertInPlace(absl::Span<const double> values, absl::Span<const int64_t> timestamps_ns,
                       size_t n, OutputSink* sink, BatchReport* report);
-  void Resample(absl::Span<const double> values, absl::Span<const int64_t> timestamps_ns,
-                size_t n, OutputSink* sink, BatchReport* report);
+  void Resample(absl::Span<const double> values, absl::Span<const int64_t> timestamps_ns, size_t n,
+                OutputSink* sink, BatchReport* report);
   // Counts one output in `counts` and, if its status is ok, its gimbal lock, and with
   // continuous unwraps it against the previous one (in place).
   void FinishOutput(double* value, const SampleStatus& status, ConversionSummary* counts);
@@ -116,11 +116,11 @@ class StreamConverter {
   // Timestamps and resampling.
   bool has_last_time_ = false;
   int64_t last_time_ns_ = 0;
-  bool has_anchor_ = false;   // the last good sample, for interpolation
+  bool has_anchor_ = false;  // the last good sample, for interpolation
   int64_t anchor_ns_ = 0;
   double anchor_q_[4] = {1, 0, 0, 0};
   bool has_next_k_ = false;
-  int64_t next_k_ = 0;        // the next grid index to output
+  int64_t next_k_ = 0;  // the next grid index to output
 };
 
 }  // namespace orient

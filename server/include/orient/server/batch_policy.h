@@ -30,8 +30,7 @@ absl::Status CheckResultSize(const v1::BatchResult& result, const ServiceOptions
 // (ServiceOptions::inline_samples): at most inline_samples × 4 values, a quaternion's width
 // (wider samples count for more, as they cost more). 0 samples inline: never.
 inline bool ConvertsInline(const v1::SampleBatch& batch, const ServiceOptions& options) {
-  return options.inline_samples > 0 &&
-         batch.values_size() <= int64_t{4} * options.inline_samples;
+  return options.inline_samples > 0 && batch.values_size() <= int64_t{4} * options.inline_samples;
 }
 
 }  // namespace orient::server

@@ -5,7 +5,8 @@
 //
 // The pipeline of one stream, one stage at a time per request:
 //
-//   read request ──► convert (a WorkQueue thread, or inline if small) ──► queue the response ──► write
+//   read request ──► convert (a WorkQueue thread, or inline if small) ──► queue the response ──►
+//   write
 //
 // Ordering: at most one read is outstanding and a read is only started when the previous
 // request's conversion is done, so requests are converted one at a time in arrival order; their
@@ -48,13 +49,13 @@
 #ifndef ORIENT_SERVER_CONVERT_STREAM_REACTOR_H_
 #define ORIENT_SERVER_CONVERT_STREAM_REACTOR_H_
 
+#include <grpcpp/grpcpp.h>
+
 #include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <grpcpp/grpcpp.h>
 
 #include "absl/base/thread_annotations.h"
 #include "absl/status/status.h"
@@ -139,9 +140,9 @@ class ConvertStreamReactor final
   std::array<Response*, kSlots> ready_ ABSL_GUARDED_BY(mu_) = {};
   int ready_head_ ABSL_GUARDED_BY(mu_) = 0;
   int ready_count_ ABSL_GUARDED_BY(mu_) = 0;
-  bool reading_ ABSL_GUARDED_BY(mu_) = false;     // a StartRead is outstanding
-  bool converting_ ABSL_GUARDED_BY(mu_) = false;  // Process is queued or running
-  bool writing_ ABSL_GUARDED_BY(mu_) = false;     // a StartWrite is outstanding
+  bool reading_ ABSL_GUARDED_BY(mu_) = false;      // a StartRead is outstanding
+  bool converting_ ABSL_GUARDED_BY(mu_) = false;   // Process is queued or running
+  bool writing_ ABSL_GUARDED_BY(mu_) = false;      // a StartWrite is outstanding
   bool read_closed_ ABSL_GUARDED_BY(mu_) = false;  // the client half-closed (or the read failed)
   bool write_failed_ ABSL_GUARDED_BY(mu_) = false;
   bool cancelled_ ABSL_GUARDED_BY(mu_) = false;
@@ -149,7 +150,7 @@ class ConvertStreamReactor final
   bool finish_called_ ABSL_GUARDED_BY(mu_) = false;
   std::optional<grpc::Status> end_ ABSL_GUARDED_BY(mu_);  // the status, once decided
   int64_t responses_ ABSL_GUARDED_BY(mu_) = 0;            // written
-  absl::Time last_progress_ ABSL_GUARDED_BY(mu_);        // last read or write done
+  absl::Time last_progress_ ABSL_GUARDED_BY(mu_);         // last read or write done
 };
 
 }  // namespace orient::server

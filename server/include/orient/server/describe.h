@@ -7,8 +7,8 @@
 #ifndef ORIENT_SERVER_DESCRIBE_H_
 #define ORIENT_SERVER_DESCRIBE_H_
 
-#include "orient/v1/describe.pb.h"
 #include "orient/server/service_options.h"
+#include "orient/v1/describe.pb.h"
 
 namespace orient::server {
 

@@ -11,10 +11,10 @@
 #ifndef ORIENT_SERVER_LIMITS_H_
 #define ORIENT_SERVER_LIMITS_H_
 
+#include <grpcpp/grpcpp.h>
+
 #include <cstdint>
 #include <string>
-
-#include <grpcpp/grpcpp.h>
 
 #include "absl/status/status.h"
 #include "absl/time/time.h"

@@ -17,24 +17,23 @@
 #ifndef ORIENT_SERVER_ORIENT_SERVICE_H_
 #define ORIENT_SERVER_ORIENT_SERVICE_H_
 
-#include <thread>
-
 #include <grpcpp/grpcpp.h>
 
 #include <memory>
+#include <thread>
 #include <utility>
 
 #include "absl/status/status.h"
 #include "absl/strings/string_view.h"
 #include "absl/synchronization/notification.h"
 #include "absl/time/time.h"
-#include "orient/v1/orient_service.grpc.pb.h"
 #include "orient/server/converter_cache.h"
 #include "orient/server/metrics.h"
 #include "orient/server/service_options.h"
 #include "orient/server/stream_registry.h"
 #include "orient/server/token_auth.h"
 #include "orient/server/work_queue.h"
+#include "orient/v1/orient_service.grpc.pb.h"
 
 namespace orient::server {
 

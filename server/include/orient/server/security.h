@@ -18,10 +18,10 @@
 #ifndef ORIENT_SERVER_SECURITY_H_
 #define ORIENT_SERVER_SECURITY_H_
 
+#include <grpcpp/security/server_credentials.h>
+
 #include <memory>
 #include <string>
-
-#include <grpcpp/security/server_credentials.h>
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"

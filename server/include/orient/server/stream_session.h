@@ -44,8 +44,7 @@ class StreamSession {
   // Answers one request into `response`, whose buffers (and its result's) are reused: fields
   // are set one by one, never by clearing the whole message. Logs stream_start with the
   // first valid request.
-  absl::Status Handle(const v1::ConvertStreamRequest& request,
-                      v1::ConvertStreamResponse* response);
+  absl::Status Handle(const v1::ConvertStreamRequest& request, v1::ConvertStreamResponse* response);
 
   // The counts of the last request's batch (the metrics), and of the whole stream.
   const ConversionSummary& last_batch() const { return report_.counts; }
@@ -69,7 +68,7 @@ class StreamSession {
   const std::string peer_;
 
   StreamOptions stream_options_;
-  std::optional<StreamConverter> stream_;  // set by the first valid request
+  std::optional<StreamConverter> stream_;               // set by the first valid request
   std::shared_ptr<const ConverterCache::Entry> entry_;  // the converter in force
   v1::Spec from_;  // the specs in force, as sent: a request may change one side only
   v1::Spec to_;

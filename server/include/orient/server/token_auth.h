@@ -16,11 +16,11 @@
 #ifndef ORIENT_SERVER_TOKEN_AUTH_H_
 #define ORIENT_SERVER_TOKEN_AUTH_H_
 
+#include <grpcpp/support/string_ref.h>
+
 #include <map>
 #include <string>
 #include <vector>
-
-#include <grpcpp/support/string_ref.h>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"

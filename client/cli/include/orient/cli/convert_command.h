@@ -28,8 +28,8 @@
 #include <ostream>
 #include <string>
 
-#include "orient/client/orient_client.h"
 #include "orient/cli/time_column.h"
+#include "orient/client/orient_client.h"
 
 namespace orient::cli {
 

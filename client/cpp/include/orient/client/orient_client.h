@@ -27,8 +27,8 @@
 #include "absl/strings/string_view.h"
 #include "absl/time/time.h"
 #include "absl/types/span.h"
-#include "orient/client/convert_stream.h"
 #include "grpc/health/v1/health.grpc.pb.h"
+#include "orient/client/convert_stream.h"
 #include "orient/v1/orient_service.grpc.pb.h"
 
 namespace orient::client {
