@@ -66,5 +66,12 @@ if(TARGET orientd)
                      --orientd=$<TARGET_FILE:orientd> --seconds=0.2 --rounds=1 --json)
     set_tests_properties(bench.python_stream_runs PROPERTIES
       ENVIRONMENT "ORIENT_PYTHON_DIR=${ORIENT_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1")
+    # Unary Convert under h2load (bench/h2load_unary.py), a few thousand calls: that it runs.
+    add_test(NAME bench.h2load_unary_runs
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/h2load_unary.py
+                     --orientd=$<TARGET_FILE:orientd> --echo=$<TARGET_FILE:orient_echo>
+                     --batch=1 --calls=2000 --rounds=1)
+    set_tests_properties(bench.h2load_unary_runs PROPERTIES TIMEOUT 120
+      ENVIRONMENT "ORIENT_PYTHON_DIR=${ORIENT_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1")
   endif()
 endif()

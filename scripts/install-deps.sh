@@ -39,6 +39,8 @@ TEST_PACKAGES=(
   python3-scipy
   # the format check of make test (scripts/check-format.sh pins clang-format 14)
   clang-format-14
+  # make bench's outside HTTP/2 load tool, h2load (bench/h2load_unary.py)
+  nghttp2-client
 )
 
 # The packages owning every shared library build/bin/orientd and build/bin/orient link

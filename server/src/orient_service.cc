@@ -55,6 +55,7 @@ OrientService::OrientService(const ServiceOptions& options, int worker_threads)
       describe_(BuildDescribeResponse(options)),
       cache_(static_cast<size_t>(std::max(1, options.converter_cache_entries))),
       workers_(worker_threads) {
+  SetMessageAllocatorFor_Convert(&convert_messages_);
   const absl::Duration timeout = options_.stream_idle_timeout;
   if (timeout <= absl::ZeroDuration()) return;
   idle_sweep_ = std::thread([this, timeout] {

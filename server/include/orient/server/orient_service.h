@@ -27,6 +27,7 @@
 #include "absl/strings/string_view.h"
 #include "absl/synchronization/notification.h"
 #include "absl/time/time.h"
+#include "orient/server/arena_messages.h"
 #include "orient/server/converter_cache.h"
 #include "orient/server/metrics.h"
 #include "orient/server/service_options.h"
@@ -80,6 +81,7 @@ class OrientService final : public v1::OrientService::CallbackService {
   const v1::DescribeResponse describe_;  // built once
   Metrics metrics_;  // before the streams and workers, which record into it until they end
   ConverterCache cache_;
+  ArenaMessages<v1::ConvertRequest, v1::ConvertResponse> convert_messages_;  // Convert's
   absl::Notification stop_idle_sweep_;
   std::thread idle_sweep_;  // joined by the destructor, before the members below go
   std::shared_ptr<const TokenAuth> tokens_;  // set before serving; null: no token needed
