@@ -245,7 +245,8 @@ absl::StatusOr<Spec> ParseSpec(absl::string_view text) {
     return absl::InvalidArgumentError(absl::StrCat("spec '", text, "': ", s.message()));
   };
   if (text.empty()) {
-    return absl::InvalidArgumentError("empty spec: expected REPR[:OPTION]...[@FRAME]");
+    return absl::InvalidArgumentError(
+        "empty spec: expected REPR[:OPTION]...[@FRAME], e.g. quat or ypr:deg@ned");
   }
   absl::string_view body = text;
   std::optional<absl::string_view> frame_text;

@@ -147,10 +147,6 @@ absl::StatusOr<SpecFields> FieldsFromProto(const v1::StructuredSpec& s) {
 absl::StatusOr<Spec> SpecFromProto(const v1::Spec& spec, absl::string_view field) {
   switch (spec.form_case()) {
     case v1::Spec::kText: {
-      if (spec.text().empty()) {
-        return absl::InvalidArgumentError(
-            absl::StrCat(field, ": the spec text is empty (e.g. \"quat\", \"ypr:deg@ned\")"));
-      }
       absl::StatusOr<Spec> parsed = ParseSpec(spec.text());
       if (!parsed.ok()) {
         return absl::Status(parsed.status().code(),
