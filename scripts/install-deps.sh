@@ -39,6 +39,8 @@ TEST_PACKAGES=(
   python3-scipy
   # the format check of make test (scripts/check-format.sh pins clang-format 14)
   clang-format-14
+  # the function-size check of make test (scripts/check-function-size.sh)
+  clang-tidy-14
   # make bench's outside HTTP/2 load tool, h2load (bench/h2load_unary.py)
   nghttp2-client
 )

@@ -29,3 +29,9 @@ endif()
 # `make format` fixes them).
 add_test(NAME format.check COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
 set_tests_properties(format.check PROPERTIES TIMEOUT 300 LABELS format)
+
+# No function in base/, core/, server/ or client/ over 100 lines (clang-tidy 14 over this
+# build's compile_commands.json; scripts/check-function-size.sh).
+add_test(NAME lint.function_size
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-function-size.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(lint.function_size PROPERTIES TIMEOUT 600 LABELS lint)
