@@ -230,10 +230,13 @@ int ValueCount(const Spec& spec) { return InfoOf(spec.representation).value_coun
 
 std::vector<std::string> ValueNames(const Spec& spec) {
   std::vector<std::string> names = absl::StrSplit(InfoOf(spec.representation).value_names, ' ');
-  if (spec.quaternion_order == QuaternionOrder::kXyzw) {
+  // Each order only where it applies: a hand-built spec may carry one elsewhere (ValidateSpec
+  // refuses it), and a matrix's names are the only nine to transpose.
+  const Representation r = spec.representation;
+  if (r == Representation::kQuaternion && spec.quaternion_order == QuaternionOrder::kXyzw) {
     std::rotate(names.begin(), names.begin() + 1, names.end());  // w x y z → x y z w
   }
-  if (spec.matrix_order == MatrixOrder::kColMajor) {
+  if (r == Representation::kMatrix && spec.matrix_order == MatrixOrder::kColMajor) {
     std::vector<std::string> rows = names;  // r11 r12 … by rows → r11 r21 … by columns
     for (int i = 0; i < 9; ++i) names[i] = rows[3 * (i % 3) + i / 3];
   }

@@ -456,6 +456,15 @@ TEST(ParseSpec, AnUnknownOptionListsWhatThatRepresentationTakes) {
                        "euler:ZYX does"));
 }
 
+TEST(ValueNames, IgnoresAnOrderOnARepresentationItDoesNotApplyTo) {
+  // A hand-built spec that ValidateSpec would refuse still gets its representation's names.
+  Spec s;
+  s.representation = Representation::kRotationVector;
+  s.quaternion_order = QuaternionOrder::kXyzw;
+  s.matrix_order = MatrixOrder::kColMajor;
+  EXPECT_THAT(ValueNames(s), ElementsAre("vx", "vy", "vz"));
+}
+
 // ------------------------------------ BuildSpec -------------------------------------------
 
 // The fields of a parsed spec, every option given explicitly only where it is not a default.
