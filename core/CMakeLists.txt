@@ -18,6 +18,7 @@ add_library(orient_core
   src/internal/codec.cc
   src/internal/matrix_avx512.cc
   src/internal/nearest_rotation.cc
+  src/internal/record.cc
 )
 add_library(Orient::core ALIAS orient_core)
 target_include_directories(orient_core

@@ -23,6 +23,7 @@ double Distance2(const double* a, const double* b) {
 }  // namespace
 
 Continuity::Continuity(const Spec& to) {
+  if (!to.has_orientation) return;  // a record of items alone: nothing to keep continuous
   const internal::Layout L = internal::MakeLayout(to);
   if (L.repr == Representation::kQuaternion) {
     kind_ = Kind::kQuaternion;

@@ -9,15 +9,18 @@
 #include "absl/strings/str_join.h"
 #include "internal/batch.h"
 #include "internal/codec.h"
+#include "internal/record.h"
 #include "orient/base/status_macros.h"
 
 namespace orient {
 
 struct Converter::Impl {
-  Impl(Spec from_spec, Spec to_spec, std::optional<FrameChange> frame_change)
+  Impl(Spec from_spec, Spec to_spec, std::optional<FrameChange> frame_change,
+       std::optional<internal::RecordPlan> record_plan)
       : from(std::move(from_spec)),
         to(std::move(to_spec)),
         change(std::move(frame_change)),
+        record(std::move(record_plan)),
         from_text(FormatSpec(from)),
         to_text(FormatSpec(to)),
         input_names(ValueNames(from)),
@@ -26,13 +29,14 @@ struct Converter::Impl {
         to_layout(internal::MakeLayout(to)),
         in_width(ValueCount(from)),
         out_width(ValueCount(to)),
-        gimbal_flags(HasGimbalFlags(to.representation)),
+        gimbal_flags(to.has_orientation && HasGimbalFlags(to.representation)),
         // "spec 'quat', values w x y z": every sample message names the order of the values.
         context(absl::StrCat("spec '", from_text, "', values ", absl::StrJoin(input_names, " "))) {}
 
   Spec from;
   Spec to;
-  std::optional<FrameChange> change;  // absent: the identity
+  std::optional<FrameChange> change;           // absent: the identity
+  std::optional<internal::RecordPlan> record;  // absent: an orientation alone
   std::string from_text;
   std::string to_text;
   std::vector<std::string> input_names;
@@ -63,6 +67,10 @@ absl::string_view SampleErrorName(SampleError e) {
       return "zero_axis";
     case SampleError::kTimestampOutOfOrder:
       return "timestamp_out_of_order";
+    case SampleError::kCovarianceNotSymmetric:
+      return "covariance_not_symmetric";
+    case SampleError::kCovarianceNotPositiveSemidefinite:
+      return "covariance_not_positive_semidefinite";
   }
   return "unknown";
 }
@@ -78,6 +86,7 @@ ConversionSummary& ConversionSummary::operator+=(const ConversionSummary& o) {
   samples_out += o.samples_out;
   for (int k = 0; k < kSampleErrorKinds; ++k) errors_by_kind[k] += o.errors_by_kind[k];
   gimbal_locked += o.gimbal_locked;
+  covariances_not_provided += o.covariances_not_provided;
   gaps += o.gaps;
   skipped_grid_points += o.skipped_grid_points;
   return *this;
@@ -100,7 +109,12 @@ absl::StatusOr<Converter> Converter::Create(const Spec& from, const Spec& to) {
     ORIENT_ASSIGN_OR_RETURN(FrameChange c, FrameChange::Create(*from.frame, *to.frame));
     if (!c.is_identity()) change = c;
   }
-  return Converter(std::make_shared<const Impl>(from, to, std::move(change)));
+  std::optional<internal::RecordPlan> record;
+  if (internal::IsRecord(from) || internal::IsRecord(to)) {
+    ORIENT_ASSIGN_OR_RETURN(record,
+                            internal::MakeRecordPlan(from, to, change ? &*change : nullptr));
+  }
+  return Converter(std::make_shared<const Impl>(from, to, std::move(change), std::move(record)));
 }
 
 absl::StatusOr<Converter> Converter::Create(absl::string_view from, absl::string_view to) {
@@ -120,6 +134,11 @@ const std::vector<std::string>& Converter::output_value_names() const {
   return impl_->output_names;
 }
 bool Converter::has_gimbal_flags() const { return impl_->gimbal_flags; }
+bool Converter::is_record() const { return impl_->record.has_value(); }
+int Converter::input_item_width() const {
+  return impl_->in_width - OrientationValueCount(impl_->from);
+}
+int Converter::output_orientation_width() const { return OrientationValueCount(impl_->to); }
 
 absl::StatusOr<size_t> Converter::CheckBatch(size_t value_count, size_t timestamp_count) const {
   const size_t k = static_cast<size_t>(impl_->in_width);
@@ -153,9 +172,102 @@ void Converter::DecodeTiles(const double* in, size_t n, SampleStatus* status, bo
   }
 }
 
+// Decodes records tile by tile: each orientation gathered, decoded and changed to `to`'s
+// frame (the identity in a record without one), then each good sample's items checked.
+// Hands each tile to `sink` as DecodeTiles does.
+template <typename Sink>
+void Converter::DecodeRecordTiles(const double* in, size_t n, SampleStatus* status,
+                                  Sink sink) const {
+  const Impl& c = *impl_;
+  const internal::RecordPlan& p = *c.record;
+  internal::QuatTile tile;
+  alignas(64) double gathered[internal::kTile * 9];
+  for (size_t start = 0; start < n; start += internal::kTile) {
+    const int m = static_cast<int>(std::min<size_t>(internal::kTile, n - start));
+    const double* rec = in + start * p.in_width;
+    SampleStatus* st = status + start;
+    if (p.has_orientation) {
+      for (int l = 0; l < m; ++l) {
+        const double* v = rec + l * p.in_width;
+        std::copy(v, v + p.in_orientation, gathered + l * p.in_orientation);
+      }
+      internal::DecodeTile(c.from_layout, gathered, m, /*unit=*/true, &tile, st);
+      if (c.change) internal::ChangeFrameTile(c.change->exact(), m, &tile);
+    } else {
+      std::fill(st, st + m, SampleStatus());
+      std::fill(tile.w, tile.w + m, 1.0);
+      std::fill(tile.x, tile.x + m, 0.0);
+      std::fill(tile.y, tile.y + m, 0.0);
+      std::fill(tile.z, tile.z + m, 0.0);
+    }
+    for (int l = 0; l < m; ++l) {
+      if (st[l].ok()) internal::CheckItems(p, rec + l * p.in_width + p.in_orientation, &st[l]);
+    }
+    tile.bad = -1;  // the item checks may have rejected samples: EncodeTile reads the statuses
+    sink(tile, start, m);
+  }
+}
+
+// Writes m output records: the tile's orientations encoded, and the items at `items` (from's
+// values, `stride` apart) converted by each sample's rotation.
+void Converter::EncodeRecordTile(const internal::QuatTile& tile, int m, const double* items,
+                                 size_t stride, double* out, SampleStatus* st) const {
+  const Impl& c = *impl_;
+  const internal::RecordPlan& p = *c.record;
+  if (p.has_orientation) {
+    alignas(64) double encoded[internal::kTile * 9];
+    internal::EncodeTile(c.to_layout, tile, m, encoded, st);
+    for (int l = 0; l < m; ++l) {
+      const double* e = encoded + l * p.out_orientation;
+      std::copy(e, e + p.out_orientation, out + l * p.out_width);
+    }
+  }
+  for (int l = 0; l < m; ++l) {
+    double* o = out + l * p.out_width + p.out_orientation;
+    if (!st[l].ok()) {
+      std::fill(o, o + (p.out_width - p.out_orientation), std::numeric_limits<double>::quiet_NaN());
+      continue;
+    }
+    double r[9];
+    if (p.needs_rotation) internal::QuatToMatrix({tile.w[l], tile.x[l], tile.y[l], tile.z[l]}, r);
+    internal::ConvertItems(p, items + l * stride, r, o, &st[l]);
+  }
+}
+
+void Converter::ConvertRecordChecked(const double* in, size_t n, double* out,
+                                     SampleStatus* status) const {
+  const internal::RecordPlan& p = *impl_->record;
+  DecodeRecordTiles(in, n, status, [&](const internal::QuatTile& tile, size_t start, int m) {
+    EncodeRecordTile(tile, m, in + start * p.in_width + p.in_orientation, p.in_width,
+                     out + start * p.out_width, status + start);
+  });
+}
+
+void Converter::FromRecordsChecked(const double* q, const double* items, size_t n, double* out,
+                                   SampleStatus* status) const {
+  const internal::RecordPlan& p = *impl_->record;
+  const size_t stride = p.in_width - p.in_orientation;
+  internal::QuatTile tile;
+  for (size_t start = 0; start < n; start += internal::kTile) {
+    const int m = static_cast<int>(std::min<size_t>(internal::kTile, n - start));
+    const double* r = q + 4 * start;
+    for (int l = 0; l < m; ++l) {
+      tile.w[l] = r[4 * l], tile.x[l] = r[4 * l + 1], tile.y[l] = r[4 * l + 2];
+      tile.z[l] = r[4 * l + 3];
+    }
+    tile.bad = -1;
+    EncodeRecordTile(tile, m, items + start * stride, stride, out + start * p.out_width,
+                     status + start);
+  }
+}
+
 void Converter::ConvertChecked(const double* in, size_t n, double* out,
                                SampleStatus* status) const {
   const Impl& c = *impl_;
+  if (c.record) {
+    ConvertRecordChecked(in, n, out, status);
+    return;
+  }
   DecodeTiles(in, n, status, !internal::EncodeIsScaleFree(c.to_layout),
               [&](const internal::QuatTile& tile, size_t start, int m) {
                 internal::EncodeTile(c.to_layout, tile, m, out + start * c.out_width,
@@ -166,6 +278,19 @@ void Converter::ConvertChecked(const double* in, size_t n, double* out,
 void Converter::ToQuaternionsChecked(const double* in, size_t n, double* q,
                                      SampleStatus* status) const {
   const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (impl_->record) {
+    DecodeRecordTiles(in, n, status, [&](const internal::QuatTile& tile, size_t start, int m) {
+      double* o = q + 4 * start;
+      for (int l = 0; l < m; ++l) {
+        const bool ok = status[start + l].ok();
+        o[4 * l] = ok ? tile.w[l] : nan;
+        o[4 * l + 1] = ok ? tile.x[l] : nan;
+        o[4 * l + 2] = ok ? tile.y[l] : nan;
+        o[4 * l + 3] = ok ? tile.z[l] : nan;
+      }
+    });
+    return;
+  }
   DecodeTiles(in, n, status, /*unit=*/true,
               [&](const internal::QuatTile& tile, size_t start, int m) {
                 double* o = q + 4 * start;
@@ -211,6 +336,8 @@ absl::Status Converter::Convert(absl::Span<const double> values,
     const SampleStatus& st = status[i];
     ++counts.errors_by_kind[static_cast<int>(st.error)];  // [kNone] is zeroed below
     counts.gimbal_locked += st.ok() && st.gimbal_lock;
+    counts.covariances_not_provided +=
+        st.ok() && (st.flags & SampleStatus::kCovarianceNotProvided) != 0;
     if (flags) out.gimbal_lock[i] = st.ok() && st.gimbal_lock;
   }
   counts.errors_by_kind[0] = 0;
@@ -244,6 +371,10 @@ absl::Status Converter::ToQuaternions(absl::Span<const double> in, absl::Span<do
 
 absl::Status Converter::FromQuaternions(absl::Span<const double> q, absl::Span<double> out,
                                         absl::Span<SampleStatus> status) const {
+  if (impl_->record) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "FromQuaternions: '", impl_->to_text, "' is a record; its items need their values too"));
+  }
   const size_t n = q.size() / 4;
   if (q.size() % 4 != 0 || out.size() != n * impl_->out_width || status.size() != n) {
     return absl::InvalidArgumentError(absl::StrFormat(

@@ -3,6 +3,7 @@
 #include <iterator>
 #include <string>
 
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 
 namespace orient {
@@ -97,8 +98,46 @@ constexpr bool RowsInEnumOrder() {
 }
 static_assert(RowsInEnumOrder(), "catalogue rows must follow their enums");
 
+// docs/conventions.md §8, one row per item kind, in the order of the enum.
+constexpr ItemKindInfo kItemKinds[] = {
+    {ItemKind::kVector, "vec", 3, false, false, false, "vec",
+     "A polar 3-vector x y z (position, velocity, acceleration, specific force, magnetic "
+     "field) in the body or world axes: it changes by the axis change C, its unit untouched."},
+    {ItemKind::kAngularVelocity, "angvel", 3, true, true, false, "angvel",
+     "An angular velocity x y z in rad/s (rad, the default) or deg/s (deg), in the body or "
+     "world axes: axial, it changes by det(C)*C, so a left-handed frame flips its sign."},
+    {ItemKind::kCovariance, "cov", 9, false, false, true, "cov",
+     "The 3x3 covariance of the vec or angvel just before it (same axes word), 9 values "
+     "row-major: C*S*C^T, R*S*R^T when re-expressed, scaled by the square of that item's unit "
+     "change. First element -1 (not provided) passes unchanged."},
+    {ItemKind::kCovariance6, "cov6", 36, true, false, false, "cov6_",
+     "A 6x6 covariance in ROS's order x y z rx ry rz, 36 values row-major (PoseWithCovariance, "
+     "TwistWithCovariance): translations change like a vec, rotations (rad) like an angvel. "
+     "First element -1 (not provided) passes unchanged."},
+};
+
+constexpr ItemAxesInfo kItemAxes[] = {
+    {ItemAxes::kBody, "body", "Components along the body axes of the spec's frame."},
+    {ItemAxes::kWorld, "world", "Components along the world axes of the spec's frame."},
+};
+
+constexpr bool ItemRowsInEnumOrder() {
+  for (size_t i = 0; i < std::size(kItemKinds); ++i) {
+    if (static_cast<size_t>(kItemKinds[i].kind) != i) return false;
+  }
+  for (size_t i = 0; i < std::size(kItemAxes); ++i) {
+    if (static_cast<size_t>(kItemAxes[i].axes) != i) return false;
+  }
+  return std::size(kItemKinds) == static_cast<size_t>(ItemKind::kCovariance6) + 1 &&
+         std::size(kItemAxes) == static_cast<size_t>(ItemAxes::kWorld) + 1;
+}
+static_assert(ItemRowsInEnumOrder(), "item catalogue rows must follow their enums");
+
 constexpr char kSpecSyntax[] =
-    "A spec is REPR[:OPTION]...[@FRAME], e.g. \"quat\", \"quat:xyzw@ros\", "
+    "A spec is a record ITEM[+ITEM]...[@FRAME]: an optional orientation REPR[:OPTION]... "
+    "first, then items vec, angvel, cov, cov6 with their axes word (body or world), each "
+    "optionally named NAME=ITEM, e.g. \"quat+gyro=angvel:body+accel=vec:body@ned\". "
+    "Orientations: \"quat\", \"quat:xyzw@ros\", "
     "\"euler:ZYX:deg@ned\", \"matrix:colmajor\", \"rotvec@ENU/FLU\". Options in any order, "
     "each at most once; unknown or conflicting words are errors naming the word. FRAME is a "
     "preset name or WORLD/BODY triads (three letters each from F B L R U D; the world may use "
@@ -178,5 +217,65 @@ bool HasAngle(Representation r) { return InfoOf(r).holds_angle; }
 bool HasGimbalFlags(Representation r) { return InfoOf(r).sequence != SequenceRule::kNone; }
 
 absl::string_view SpecSyntax() { return kSpecSyntax; }
+
+absl::Span<const ItemKindInfo> ItemKindCatalog() { return kItemKinds; }
+
+const ItemKindInfo& InfoOf(ItemKind k) { return kItemKinds[static_cast<int>(k)]; }
+
+std::optional<ItemKind> ItemKindFromName(absl::string_view name) {
+  for (const ItemKindInfo& k : kItemKinds) {
+    if (name == k.name) return k.kind;
+  }
+  return std::nullopt;
+}
+
+absl::string_view ItemKindName(ItemKind k) {
+  const size_t i = static_cast<size_t>(k);
+  return i < std::size(kItemKinds) ? kItemKinds[i].name : "unknown";
+}
+
+const std::string& ItemKindNames() {
+  static const std::string* const kNames = [] {
+    std::vector<absl::string_view> names;
+    for (const ItemKindInfo& k : kItemKinds) names.push_back(k.name);
+    return new std::string(absl::StrJoin(names, ", "));
+  }();
+  return *kNames;
+}
+
+std::vector<std::string> ItemComponentNames(ItemKind k) {
+  static constexpr const char* kAxes[] = {"x", "y", "z", "rx", "ry", "rz"};
+  std::vector<std::string> names;
+  switch (k) {
+    case ItemKind::kVector:
+    case ItemKind::kAngularVelocity:
+      return {"x", "y", "z"};
+    case ItemKind::kCovariance:  // xx xy xz yx …: row then column
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) names.push_back(absl::StrCat(kAxes[r], kAxes[c]));
+      }
+      return names;
+    case ItemKind::kCovariance6:  // x_x x_y … rz_rz: the six axis names need a separator
+      for (int r = 0; r < 6; ++r) {
+        for (int c = 0; c < 6; ++c) names.push_back(absl::StrCat(kAxes[r], "_", kAxes[c]));
+      }
+      return names;
+  }
+  return names;
+}
+
+absl::Span<const ItemAxesInfo> ItemAxesCatalog() { return kItemAxes; }
+
+std::optional<ItemAxes> ItemAxesFromWord(absl::string_view word) {
+  for (const ItemAxesInfo& a : kItemAxes) {
+    if (word == a.word) return a.axes;
+  }
+  return std::nullopt;
+}
+
+absl::string_view ItemAxesWord(ItemAxes a) {
+  const size_t i = static_cast<size_t>(a);
+  return i < std::size(kItemAxes) ? kItemAxes[i].word : "unknown";
+}
 
 }  // namespace orient

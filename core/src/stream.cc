@@ -94,8 +94,10 @@ void StreamConverter::FinishOutput(double* value, const SampleStatus& status,
   ++counts->samples_out;
   if (!status.ok()) return;
   counts->gimbal_locked += status.gimbal_lock;
-  if (options_.continuous) {
-    continuity_.Apply(absl::MakeSpan(value, converter_.output_width()), status.gimbal_lock);
+  counts->covariances_not_provided += (status.flags & SampleStatus::kCovarianceNotProvided) != 0;
+  if (options_.continuous) {  // the orientation's values, at the front of a record
+    continuity_.Apply(absl::MakeSpan(value, converter_.output_orientation_width()),
+                      status.gimbal_lock);
   }
 }
 
@@ -189,7 +191,12 @@ void StreamConverter::Resample(absl::Span<const double> values,
   quats_.resize(4 * n);
   converter_.ToQuaternionsChecked(values.data(), n, quats_.data(), status);
   grid_q_.clear();
+  grid_items_.clear();
   grid_times_.clear();
+  // A record's items are interpolated as input, linearly, between the same two samples.
+  const size_t in_width = static_cast<size_t>(converter_.input_width());
+  const size_t item_width = static_cast<size_t>(converter_.input_item_width());
+  const size_t item_offset = in_width - item_width;
   for (size_t i = 0; i < n; ++i) {
     SampleStatus& st = status[i];
     const int64_t t = timestamps_ns[i];
@@ -217,10 +224,15 @@ void StreamConverter::Resample(absl::Span<const double> values,
           Quaternion::FromUnitWxyzUnchecked(anchor_q_[0], anchor_q_[1], anchor_q_[2], anchor_q_[3]);
       const Quaternion b = Quaternion::FromUnitWxyzUnchecked(q[0], q[1], q[2], q[3]);
       const double span = static_cast<double>(t - anchor_ns_);
+      const double* items = values.data() + i * in_width + item_offset;
       for (; next_k_ < first_at_t; ++next_k_) {
         const int64_t tk = GridTime(next_k_);
-        const Quaternion r = Slerp(a, b, static_cast<double>(tk - anchor_ns_) / span);
+        const double f = static_cast<double>(tk - anchor_ns_) / span;
+        const Quaternion r = Slerp(a, b, f);
         grid_q_.insert(grid_q_.end(), {r.w(), r.x(), r.y(), r.z()});
+        for (size_t k = 0; k < item_width; ++k) {
+          grid_items_.push_back(anchor_items_[k] + (items[k] - anchor_items_[k]) * f);
+        }
         grid_times_.push_back(tk);
       }
     } else if (inside > 0) {
@@ -235,13 +247,16 @@ void StreamConverter::Resample(absl::Span<const double> values,
       report->gaps.push_back({anchor_ns_, t, 0});
       ++counts.gaps;
     }
+    const double* items = values.data() + i * in_width + item_offset;
     if (GridTime(next_k_) == t) {
       grid_q_.insert(grid_q_.end(), {q[0], q[1], q[2], q[3]});
+      grid_items_.insert(grid_items_.end(), items, items + item_width);
       grid_times_.push_back(t);
       ++next_k_;
     }
     anchor_ns_ = t;
     std::copy(q, q + 4, anchor_q_);
+    anchor_items_.assign(items, items + item_width);
     has_anchor_ = true;
     last_time_ns_ = t;
     has_last_time_ = true;
@@ -252,8 +267,13 @@ void StreamConverter::Resample(absl::Span<const double> values,
   const bool flags = converter_.has_gimbal_flags();
   const OutputSink::Buffers out = sink->Reserve(outputs, width, flags, /*timestamps=*/true);
   grid_status_.assign(outputs, SampleStatus());
-  converter_.FromQuaternionsChecked(grid_q_.data(), outputs, out.values.data(),
-                                    grid_status_.data());
+  if (converter_.is_record()) {
+    converter_.FromRecordsChecked(grid_q_.data(), grid_items_.data(), outputs, out.values.data(),
+                                  grid_status_.data());
+  } else {
+    converter_.FromQuaternionsChecked(grid_q_.data(), outputs, out.values.data(),
+                                      grid_status_.data());
+  }
   for (size_t i = 0; i < outputs; ++i) {
     if (flags) out.gimbal_lock[i] = grid_status_[i].gimbal_lock;
     FinishOutput(out.values.data() + i * width, grid_status_[i], &counts);

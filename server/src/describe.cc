@@ -6,6 +6,7 @@
 #include "absl/strings/str_split.h"
 #include "orient/core/euler.h"
 #include "orient/core/frames.h"
+#include "orient/core/output.h"
 #include "orient/core/quaternion.h"
 #include "orient/core/rotation_matrix.h"
 #include "orient/core/spec_catalog.h"
@@ -84,6 +85,24 @@ void AddFrames(v1::DescribeResponse* d) {
   }
 }
 
+void AddItemKinds(v1::DescribeResponse* d) {
+  for (const ItemKindInfo& k : ItemKindCatalog()) {
+    v1::ItemKindInfo* info = d->add_item_kinds();
+    info->set_name(k.name);
+    info->set_kind(ItemKindToProto(k.kind));
+    info->set_value_count(static_cast<uint32_t>(k.value_count));
+    for (const std::string& c : ItemComponentNames(k.kind)) info->add_component_names(c);
+    for (const ItemAxesInfo& a : ItemAxesCatalog()) info->add_options(a.word);
+    if (k.takes_unit) {
+      for (const OptionInfo& o : OptionCatalog()) {
+        if (o.group == OptionGroup::kUnit) info->add_options(o.word);
+      }
+    }
+    info->set_axial(k.axial);
+    info->set_description(k.description);
+  }
+}
+
 }  // namespace
 
 v1::DescribeResponse BuildDescribeResponse(const ServiceOptions& options) {
@@ -95,6 +114,7 @@ v1::DescribeResponse BuildDescribeResponse(const ServiceOptions& options) {
   AddSequences(&d);
   AddOptions(&d);
   AddFrames(&d);
+  AddItemKinds(&d);
   v1::Limits* limits = d.mutable_limits();
   limits->set_max_batch_samples(static_cast<uint32_t>(options.max_batch));
   limits->set_max_message_bytes(static_cast<uint64_t>(options.max_message_bytes));
@@ -104,6 +124,7 @@ v1::DescribeResponse BuildDescribeResponse(const ServiceOptions& options) {
   d.mutable_tolerances()->set_min_quaternion_norm(kMinQuaternionNorm);
   d.mutable_tolerances()->set_orthonormal_tolerance(kOrthonormalTolerance);
   d.mutable_tolerances()->set_gimbal_lock_tolerance_rad(kGimbalLockTolerance);
+  d.mutable_tolerances()->set_covariance_tolerance(kCovarianceTolerance);
   return d;
 }
 

@@ -61,6 +61,19 @@ constexpr EnumRow<SampleError, v1::SampleErrorCode> kSampleErrorCodes[] = {
     {SampleError::kMatrixDegenerate, v1::SAMPLE_ERROR_CODE_MATRIX_DEGENERATE},
     {SampleError::kZeroAxis, v1::SAMPLE_ERROR_CODE_ZERO_AXIS},
     {SampleError::kTimestampOutOfOrder, v1::SAMPLE_ERROR_CODE_TIMESTAMP_OUT_OF_ORDER},
+    {SampleError::kCovarianceNotSymmetric, v1::SAMPLE_ERROR_CODE_COVARIANCE_NOT_SYMMETRIC},
+    {SampleError::kCovarianceNotPositiveSemidefinite,
+     v1::SAMPLE_ERROR_CODE_COVARIANCE_NOT_POSITIVE_SEMIDEFINITE},
+};
+constexpr EnumRow<ItemKind, v1::ItemKind> kItemKinds[] = {
+    {ItemKind::kVector, v1::ITEM_KIND_VECTOR},
+    {ItemKind::kAngularVelocity, v1::ITEM_KIND_ANGULAR_VELOCITY},
+    {ItemKind::kCovariance, v1::ITEM_KIND_COVARIANCE},
+    {ItemKind::kCovariance6, v1::ITEM_KIND_COVARIANCE6},
+};
+constexpr EnumRow<ItemAxes, v1::ItemAxes> kItemAxes[] = {
+    {ItemAxes::kBody, v1::ITEM_AXES_BODY},
+    {ItemAxes::kWorld, v1::ITEM_AXES_WORLD},
 };
 static_assert(std::size(kSampleErrorCodes) == std::size(kSampleErrors),
               "every SampleError has its wire code");
@@ -141,6 +154,16 @@ absl::StatusOr<SpecFields> FieldsFromProto(const v1::StructuredSpec& s) {
     case v1::StructuredSpec::FRAME_NOT_SET:
       break;
   }
+  f.name = s.name();
+  for (int i = 0; i < s.items_size(); ++i) {
+    const v1::SpecItem& wire = s.items(i);
+    ItemFields& item = f.items.emplace_back();
+    const std::string path = absl::StrCat("items[", i, "].");
+    ORIENT_RETURN_IF_ERROR(Decode(kItemKinds, wire.kind(), path + "kind", &item.kind));
+    ORIENT_RETURN_IF_ERROR(Decode(kItemAxes, wire.axes(), path + "axes", &item.axes));
+    ORIENT_RETURN_IF_ERROR(Decode(kUnits, wire.unit(), path + "unit", &item.unit));
+    item.name = wire.name();
+  }
   return f;
 }
 
@@ -169,6 +192,27 @@ absl::StatusOr<Spec> SpecFromProto(const v1::Spec& spec, absl::string_view field
       absl::StrCat(field, ": no spec: set text (e.g. \"quat\", \"ypr:deg@ned\") or structured"));
 }
 
+v1::ItemKind ItemKindToProto(ItemKind kind) {
+  for (const auto& row : kItemKinds) {
+    if (row.core == kind) return row.wire;
+  }
+  return v1::ITEM_KIND_UNSPECIFIED;
+}
+
+namespace {
+
+void FillItems(const Spec& spec, google::protobuf::RepeatedPtrField<v1::RecordItemInfo>* out) {
+  for (const RecordItem& item : RecordItems(spec)) {
+    v1::RecordItemInfo* info = out->Add();
+    info->set_label(item.label);
+    info->set_kind(item.kind ? ItemKindToProto(*item.kind) : v1::ITEM_KIND_UNSPECIFIED);
+    info->set_offset(static_cast<uint32_t>(item.offset));
+    info->set_width(static_cast<uint32_t>(item.width));
+  }
+}
+
+}  // namespace
+
 void FillConversionInfo(const Converter& converter, v1::ConversionInfo* info) {
   info->set_from(converter.from_text());
   info->set_to(converter.to_text());
@@ -178,6 +222,8 @@ void FillConversionInfo(const Converter& converter, v1::ConversionInfo* info) {
                                             converter.input_value_names().end());
   info->mutable_output_value_names()->Assign(converter.output_value_names().begin(),
                                              converter.output_value_names().end());
+  FillItems(converter.from(), info->mutable_input_items());
+  FillItems(converter.to(), info->mutable_output_items());
 }
 
 v1::Representation RepresentationToProto(Representation r) {
@@ -233,6 +279,7 @@ void FillStreamSummary(const ConversionSummary& from, v1::StreamSummary* summary
   summary->set_gimbal_locked(from.gimbal_locked);
   summary->set_gaps(from.gaps);
   summary->set_skipped_grid_points(from.skipped_grid_points);
+  summary->set_covariances_not_provided(from.covariances_not_provided);
 }
 
 void FillGaps(absl::Span<const Gap> from, google::protobuf::RepeatedPtrField<v1::StreamGap>* gaps) {

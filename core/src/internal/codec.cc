@@ -4,6 +4,7 @@
 
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "internal/record.h"
 
 namespace orient::internal {
 
@@ -15,7 +16,7 @@ Layout MakeLayout(const Spec& spec) {
   L.colmajor = spec.matrix_order == MatrixOrder::kColMajor;
   L.orthonormalize = spec.orthonormalize;
   L.passive = spec.passive;
-  L.width = ValueCount(spec);
+  L.width = OrientationValueCount(spec);
   if (spec.representation == Representation::kYpr || spec.representation == Representation::kRpy) {
     L.repr = Representation::kEuler;
     L.axes[0] = 2, L.axes[1] = 1, L.axes[2] = 0;  // intrinsic ZYX
@@ -27,6 +28,18 @@ Layout MakeLayout(const Spec& spec) {
   }
   return L;
 }
+
+namespace {
+
+// The record item holding value `index`, for the messages of its checks.
+RecordItem ItemAt(const Spec& spec, int index) {
+  for (const RecordItem& item : RecordItems(spec)) {
+    if (index >= item.offset && index < item.offset + item.width) return item;
+  }
+  return {"?", std::nullopt, index, 1};
+}
+
+}  // namespace
 
 std::string SampleErrorText(const SampleStatus& s, const Spec& spec) {
   const bool degrees = spec.unit == AngleUnit::kDegrees;
@@ -65,6 +78,20 @@ std::string SampleErrorText(const SampleStatus& s, const Spec& spec) {
       }
       return absl::StrFormat(
           "timestamp is %.0f ns before the previous sample's: timestamps must increase", s.detail);
+    case SampleError::kCovarianceNotSymmetric: {
+      const RecordItem item = ItemAt(spec, s.value_index);
+      const int n = item.width == 36 ? 6 : 3, k = s.value_index - item.offset;
+      const std::vector<std::string> names = ValueNames(spec);
+      return absl::StrFormat(
+          "%s is not symmetric: %s and %s differ by %g of its largest entry, more than %g",
+          item.label, names[s.value_index], names[item.offset + (k % n) * n + k / n], s.detail,
+          kCovarianceTolerance);
+    }
+    case SampleError::kCovarianceNotPositiveSemidefinite:
+      return absl::StrFormat(
+          "%s is not positive semi-definite: its smallest eigenvalue %g is below -%g times its "
+          "largest entry",
+          ItemAt(spec, s.value_index).label, s.detail, kCovarianceTolerance);
   }
   return "unknown sample error";
 }

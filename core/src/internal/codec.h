@@ -40,7 +40,7 @@ std::string SampleErrorText(const SampleStatus& s, const Spec& spec);
 inline bool Reject(SampleStatus* st, SampleError e, double detail, int index = 0) {
   st->error = e;
   st->detail = detail;
-  st->value_index = static_cast<uint8_t>(index);
+  st->value_index = static_cast<uint16_t>(index);
   return false;
 }
 

@@ -14,7 +14,8 @@
 //    flip a1 and a3 by π. Outputs may leave the canonical ranges.
 //  - Through gimbal lock (a sample flagged locked), the third angle holds its previous value
 //    and the first takes the rest of the rotation, instead of the third jumping to 0.
-//  - Other representations pass unchanged (matrices are continuous as they are).
+//  - Other representations pass unchanged (matrices are continuous as they are), and so do a
+//    record's items (docs/conventions.md §8): Apply takes the orientation's values alone.
 // The first sample, and the first after Reset(), pass unchanged.
 #ifndef ORIENT_CORE_CONTINUITY_H_
 #define ORIENT_CORE_CONTINUITY_H_
@@ -30,7 +31,8 @@ class Continuity {
  public:
   explicit Continuity(const Spec& to);
 
-  // Adjusts one output sample (ValueCount(to) values, in to's order and unit) in place.
+  // Adjusts one output orientation (OrientationValueCount(to) values, in to's order and unit)
+  // in place.
   void Apply(absl::Span<double> values, bool gimbal_locked);
   // Forgets the previous sample.
   void Reset() { has_previous_ = false; }

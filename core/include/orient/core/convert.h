@@ -30,6 +30,9 @@
 #include "orient/core/spec.h"
 
 namespace orient {
+namespace internal {
+struct QuatTile;
+}  // namespace internal
 
 class Converter {
  public:
@@ -47,8 +50,15 @@ class Converter {
   // The names of one sample's values, in order (ValueNames).
   const std::vector<std::string>& input_value_names() const;
   const std::vector<std::string>& output_value_names() const;
-  // True if each output carries a gimbal-lock flag (HasGimbalFlags of `to`).
+  // True if each output carries a gimbal-lock flag (HasGimbalFlags of `to`'s orientation).
   bool has_gimbal_flags() const;
+  // True if the specs are records with items (or without an orientation): each sample's items
+  // change frame with it (docs/conventions.md §8).
+  bool is_record() const;
+  // Values per input sample after its orientation (0 for an orientation alone).
+  int input_item_width() const;
+  // Values of the orientation in an output sample (0 for a record without one).
+  int output_orientation_width() const;
 
   // Checks the shape of a batch: `value_count` values of whole samples and either no
   // timestamps or one per sample. Returns the sample count. Errors (kInvalidArgument) start
@@ -76,7 +86,9 @@ class Converter {
   // (w x y z, 4 values, sign as computed) of the rotation in `to`'s frame, before `to`'s
   // `passive`; FromQuaternions writes those in `to`. Same size rules as ConvertBatch (q holds
   // 4 values per sample). A bad sample's quaternion is NaN; FromQuaternions leaves the
-  // error of a sample whose status is not ok and writes NaN for it.
+  // error of a sample whose status is not ok and writes NaN for it. ToQuaternions of a
+  // record checks its items too; FromQuaternions refuses a record (kFailedPrecondition), whose
+  // items need their own values.
   absl::Status ToQuaternions(absl::Span<const double> in, absl::Span<double> q,
                              absl::Span<SampleStatus> status) const;
   absl::Status FromQuaternions(absl::Span<const double> q, absl::Span<double> out,
@@ -104,6 +116,17 @@ class Converter {
   void FromQuaternionsChecked(const double* q, size_t n, double* out, SampleStatus* status) const;
   template <typename Sink>
   void DecodeTiles(const double* in, size_t n, SampleStatus* status, bool unit, Sink sink) const;
+  // The record path (docs/conventions.md §8): the orientation gathered out of each record and
+  // converted by the tile kernels, then the items by each sample's rotation.
+  template <typename Sink>
+  void DecodeRecordTiles(const double* in, size_t n, SampleStatus* status, Sink sink) const;
+  void EncodeRecordTile(const internal::QuatTile& tile, int m, const double* items, size_t stride,
+                        double* out, SampleStatus* st) const;
+  void ConvertRecordChecked(const double* in, size_t n, double* out, SampleStatus* status) const;
+  // FromQuaternions for records: `items` holds each sample's input values after its
+  // orientation (input_item_width() apart).
+  void FromRecordsChecked(const double* q, const double* items, size_t n, double* out,
+                          SampleStatus* status) const;
 
   std::shared_ptr<const Impl> impl_;
 };

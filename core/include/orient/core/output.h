@@ -21,14 +21,20 @@ namespace orient {
 // Why one sample was rejected (docs/conventions.md §4, §7).
 enum class SampleError : uint8_t {
   kNone = 0,
-  kNonFinite,               // a value is NaN or infinite
-  kQuaternionNormTooSmall,  // norm below kMinQuaternionNorm
-  kMatrixNotOrthonormal,    // MᵀM − I beyond kOrthonormalTolerance
-  kMatrixReflection,        // det < 0
-  kMatrixDegenerate,        // orthonormalize: the nearest rotation is not unique
-  kZeroAxis,                // axis–angle with a zero axis and a non-zero angle
-  kTimestampOutOfOrder,     // streams: a timestamp not after the previous sample's
+  kNonFinite,                          // a value is NaN or infinite
+  kQuaternionNormTooSmall,             // norm below kMinQuaternionNorm
+  kMatrixNotOrthonormal,               // MᵀM − I beyond kOrthonormalTolerance
+  kMatrixReflection,                   // det < 0
+  kMatrixDegenerate,                   // orthonormalize: the nearest rotation is not unique
+  kZeroAxis,                           // axis–angle with a zero axis and a non-zero angle
+  kTimestampOutOfOrder,                // streams: a timestamp not after the previous sample's
+  kCovarianceNotSymmetric,             // records (§8): |Σij − Σji| beyond the tolerance
+  kCovarianceNotPositiveSemidefinite,  // records (§8): an eigenvalue below −tolerance
 };
+
+// A covariance (§8) may be asymmetric, or have a negative eigenvalue, by this much relative to
+// its largest entry (rounding in whatever computed it) and still be accepted.
+inline constexpr double kCovarianceTolerance = 1e-6;
 
 // Every SampleError but kNone, in the order of the enum: what tests and tables loop over.
 inline constexpr SampleError kSampleErrors[] = {
@@ -39,10 +45,13 @@ inline constexpr SampleError kSampleErrors[] = {
     SampleError::kMatrixDegenerate,
     SampleError::kZeroAxis,
     SampleError::kTimestampOutOfOrder,
+    SampleError::kCovarianceNotSymmetric,
+    SampleError::kCovarianceNotPositiveSemidefinite,
 };
 // The number of SampleError values, kNone included, for tables indexed by kind.
 inline constexpr int kSampleErrorKinds = static_cast<int>(std::size(kSampleErrors)) + 1;
-static_assert(static_cast<int>(SampleError::kTimestampOutOfOrder) == kSampleErrorKinds - 1,
+static_assert(static_cast<int>(SampleError::kCovarianceNotPositiveSemidefinite) ==
+                  kSampleErrorKinds - 1,
               "kSampleErrors lists every SampleError after kNone, in order");
 
 // A stable snake_case name for logs and metrics ("non_finite", …).
@@ -51,11 +60,19 @@ absl::string_view SampleErrorName(SampleError e);
 // What happened to one sample. Trivially copyable, 16 bytes (a batch writes one per sample),
 // no allocation.
 struct SampleStatus {
+  // Bits of `flags`: what a good sample carries besides its values.
+  static constexpr uint8_t kCovarianceNotProvided = 1;  // a covariance came with first element −1
+
   SampleError error = SampleError::kNone;
   bool gimbal_lock = false;  // Euler outputs only: the sample was gimbal-locked
-  uint8_t value_index = 0;   // kNonFinite: the first bad value's index in the sample
+  uint8_t flags = 0;
+  // kNonFinite: the first bad value's index in the sample; kCovarianceNotSymmetric: the index
+  // of the upper-triangle element that differs from its mirror; kCovarianceNotPositive…: the
+  // covariance's first value.
+  uint16_t value_index = 0;
   // The bad value, the norm, the orthonormality error or the det; for
-  // kTimestampOutOfOrder, how many ns the timestamp lies before the previous sample's (≥ 0).
+  // kTimestampOutOfOrder, how many ns the timestamp lies before the previous sample's (≥ 0);
+  // for a covariance, the asymmetry relative to its largest entry, or its smallest eigenvalue.
   double detail = 0;
 
   bool ok() const { return error == SampleError::kNone; }
@@ -69,6 +86,7 @@ struct ConversionSummary {
   int64_t samples_out = 0;
   int64_t errors_by_kind[kSampleErrorKinds] = {};  // indexed by SampleError; [0] stays 0
   int64_t gimbal_locked = 0;                       // good outputs flagged locked
+  int64_t covariances_not_provided = 0;            // good outputs with a −1 covariance (§8)
   int64_t gaps = 0;
   int64_t skipped_grid_points = 0;
 

@@ -1,8 +1,16 @@
 // Spec: what a list of numbers means, parsed from and printed to the text form
-// REPR[:OPTION]...[@FRAME] of docs/conventions.md §2, or built field by field.
+// ITEM[+ITEM]...[@FRAME] of docs/conventions.md §2 and §8, or built field by field.
 //
 //   ORIENT_ASSIGN_OR_RETURN(Spec s, ParseSpec("euler:ZYX:deg@ned"));
 //   FormatSpec(s) == "euler:ZYX:deg@ned"; ValueCount(s) == 3
+//   ParseSpec("quat+gyro=angvel:body+vec:body@ned"): 10 values, w x y z gyro.x … vec1.z
+//
+// A spec is a record: at most one orientation item, first, REPR[:OPTION]..., then items
+// (§8) `vec:AXES`, `angvel:AXES[:rad|deg]`, `cov:AXES`, `cov6:AXES` with AXES = body | world,
+// each optionally named `NAME=ITEM` (letters, digits, _); the frame is written once, at the
+// end, for the whole record. An unnamed item is called by its kind and its count among
+// items of that kind (vec1, vec2, angvel1, cov1, cov6_1), an unnamed orientation
+// "orientation".
 //
 // The representations, their values and options are the catalogue's (spec_catalog.h):
 //   quat       w x y z (default, option `wxyz`) or x y z w (option `xyzw`)
@@ -35,8 +43,22 @@
 
 namespace orient {
 
+// One item of a record after its orientation (docs/conventions.md §8).
+struct ItemSpec {
+  ItemKind kind = ItemKind::kVector;
+  ItemAxes axes = ItemAxes::kBody;
+  AngleUnit unit = AngleUnit::kRadians;  // angvel only: rad/s or deg/s
+  std::string name;                      // empty: called by kind and count (vec1)
+
+  friend bool operator==(const ItemSpec& a, const ItemSpec& b) {
+    return a.kind == b.kind && a.axes == b.axes && a.unit == b.unit && a.name == b.name;
+  }
+};
+
 // A spec, resolved: every option at its value (default or given). ParseSpec and BuildSpec make
-// only valid ones; Converter::Create checks one built by hand (ValidateSpec).
+// only valid ones; Converter::Create checks one built by hand (ValidateSpec). The fields up to
+// `passive` describe the orientation item; with has_orientation false they keep their
+// defaults and the record is its items alone.
 struct Spec {
   Representation representation = Representation::kQuaternion;
   std::optional<EulerSequence> sequence;  // required for kEuler, absent otherwise
@@ -46,6 +68,17 @@ struct Spec {
   bool orthonormalize = false;                                // matrix only
   bool passive = false;
   std::optional<Frame> frame;
+  bool has_orientation = true;
+  std::string orientation_name;  // empty: "orientation"
+  std::vector<ItemSpec> items;   // after the orientation, in order
+};
+
+// A record item's fields, as orient.v1 SpecItem carries them; unset differs from default.
+struct ItemFields {
+  std::optional<ItemKind> kind;  // required
+  std::optional<ItemAxes> axes;  // required
+  std::optional<AngleUnit> unit;
+  std::string name;
 };
 
 enum class EulerKind : uint8_t { kIntrinsic, kExtrinsic };
@@ -54,7 +87,8 @@ enum class EulerKind : uint8_t { kIntrinsic, kExtrinsic };
 // unset differs from one set to its default: `unit = kRadians` on a quat is refused, as the
 // text `quat:rad` is.
 struct SpecFields {
-  std::optional<Representation> representation;   // required
+  // Required, unless `items` is not empty: then unset means a record without an orientation.
+  std::optional<Representation> representation;
   std::optional<std::array<Axis, 3>> euler_axes;  // euler only, with euler_kind
   std::optional<EulerKind> euler_kind;
   std::optional<AngleUnit> unit;
@@ -69,6 +103,8 @@ struct SpecFields {
     std::string body;
   };
   std::optional<Triads> triads;
+  std::string name;               // the orientation item's name
+  std::vector<ItemFields> items;  // the items after the orientation
 };
 
 // Parses the text form. See the top of this file.
@@ -87,10 +123,24 @@ std::string FormatSpec(const Spec& spec);
 // Checks a spec built by hand by the same rules (the messages of the text form).
 absl::Status ValidateSpec(const Spec& spec);
 
-// The number of values one sample of this spec holds (4, 3, 9, …).
+// The number of values one sample of this spec holds (4, 3, 9, …; a record's sum).
 int ValueCount(const Spec& spec);
-// Their names, in order ("w", "x", "y", "z"; "yaw", "pitch", "roll"; "r11", …).
+// Of those, the orientation's (0 for a record without one).
+int OrientationValueCount(const Spec& spec);
+// Their names, in order: the orientation's ("w", "x", "y", "z"; "yaw", "pitch", "roll";
+// "r11", …), then ITEM.COMPONENT for each item ("gyro.x", "vec1.z", "cov1.xy",
+// "cov6_1.rx_ry").
 std::vector<std::string> ValueNames(const Spec& spec);
+
+// Where each item of a record lies in one sample's values.
+struct RecordItem {
+  std::string label;             // the item's name, or its kind and count ("vec1")
+  std::optional<ItemKind> kind;  // absent for the orientation
+  int offset;                    // its first value's index
+  int width;                     // its value count
+};
+// The orientation (if any) first, then the items, in order.
+std::vector<RecordItem> RecordItems(const Spec& spec);
 
 }  // namespace orient
 

@@ -109,6 +109,52 @@ bool HasAngle(Representation r);
 // True if its outputs carry a gimbal-lock flag per sample (the Euler family, §3).
 bool HasGimbalFlags(Representation r);
 
+// ---- record items (docs/conventions.md §8) ----------------------------------------------
+// A spec is a record: an optional orientation, then items that change frame with it.
+
+enum class ItemKind : uint8_t {
+  kVector,           // vec: a polar 3-vector, components change by C
+  kAngularVelocity,  // angvel: an axial 3-vector, by det(C)·C; unit rad/s or deg/s
+  kCovariance,       // cov: the 3×3 covariance of the vec or angvel before it
+  kCovariance6,      // cov6: a 6×6 covariance, ROS order x y z rx ry rz
+};
+
+// Which axes of the frame an item's components are expressed in. Required, no default.
+enum class ItemAxes : uint8_t { kBody, kWorld };
+
+struct ItemKindInfo {
+  ItemKind kind;
+  const char* name;         // the text name, "vec"
+  int value_count;          // 3, 3, 9, 36
+  bool axial;               // its components map by det(C)·C (angvel, and cov6's rotations)
+  bool takes_unit;          // the unit options rad (default) and deg, per second
+  bool follows_vector;      // it is the covariance of the item just before it (cov)
+  const char* label;        // an unnamed item is LABEL + its count among its kind: "vec1"
+  const char* description;  // one or two sentences
+};
+
+struct ItemAxesInfo {
+  ItemAxes axes;
+  const char* word;  // "body"
+  const char* description;
+};
+
+// Every item kind, in the order of the enum.
+absl::Span<const ItemKindInfo> ItemKindCatalog();
+const ItemKindInfo& InfoOf(ItemKind k);
+std::optional<ItemKind> ItemKindFromName(absl::string_view name);
+absl::string_view ItemKindName(ItemKind k);
+// "vec, angvel, cov, cov6", for messages.
+const std::string& ItemKindNames();
+// The names of one item's components, in order: "x y z", "xx xy … zz", "x_x x_y … rz_rz".
+std::vector<std::string> ItemComponentNames(ItemKind k);
+// The axes words body and world.
+absl::Span<const ItemAxesInfo> ItemAxesCatalog();
+std::optional<ItemAxes> ItemAxesFromWord(absl::string_view word);
+absl::string_view ItemAxesWord(ItemAxes a);
+// The most items a record may hold after its orientation.
+inline constexpr int kMaxRecordItems = 16;
+
 // How to read a text spec and the conventions, in a few lines (the server's Describe).
 absl::string_view SpecSyntax();
 

@@ -14,9 +14,11 @@
 //  - Resampling at F Hz outputs the grid times t_k = round(k·10⁹/F) ns — integer multiples of
 //    the period on the timestamps' own clock, so streams from different sources line up —
 //    each by Slerp (slerp.h) between the two input samples that bracket it, computed in the
-//    `to` frame. Grid points inside a gap are reported as skipped, never invented; so is an
-//    interval that would need more than kMaxGridPointsPerInterval points. A grid point is
-//    emitted as soon as the input sample after it arrives, so nothing is ever held back.
+//    `to` frame; a record's items (docs/conventions.md §8) are interpolated linearly as input
+//    and then converted with the interpolated orientation. Grid points inside a gap are reported as
+//    skipped, never invented; so is an interval that would need more than kMaxGridPointsPerInterval
+//    points. A grid point is emitted as soon as the input sample after it arrives, so nothing is
+//    ever held back.
 //  - Continuity (continuity.h) applies to the outputs, after resampling.
 #ifndef ORIENT_CORE_STREAM_H_
 #define ORIENT_CORE_STREAM_H_
@@ -111,6 +113,7 @@ class StreamConverter {
   // Scratch, reused across calls.
   std::vector<double> quats_;
   std::vector<double> grid_q_;
+  std::vector<double> grid_items_;  // records: the grid points' interpolated input items
   std::vector<SampleStatus> grid_status_;
   std::vector<int64_t> grid_times_;
   // Timestamps and resampling.
@@ -119,6 +122,7 @@ class StreamConverter {
   bool has_anchor_ = false;  // the last good sample, for interpolation
   int64_t anchor_ns_ = 0;
   double anchor_q_[4] = {1, 0, 0, 0};
+  std::vector<double> anchor_items_;  // records: its input items
   bool has_next_k_ = false;
   int64_t next_k_ = 0;  // the next grid index to output
 };

@@ -47,6 +47,7 @@ void FillConversionInfo(const Converter& converter, v1::ConversionInfo* info);
 v1::Representation RepresentationToProto(Representation r);
 v1::EulerAxes EulerAxesToProto(const EulerSequence& sequence);
 v1::EulerKind EulerKindToProto(const EulerSequence& sequence);
+v1::ItemKind ItemKindToProto(ItemKind kind);
 v1::SampleErrorCode SampleErrorCodeToProto(SampleError error);
 
 // Returns the core options of a wire StreamOptions. Errors (kInvalidArgument) are the core's

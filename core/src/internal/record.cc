@@ -1,0 +1,304 @@
+#include "internal/record.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "absl/strings/str_cat.h"
+#include "internal/codec.h"
+
+namespace orient::internal {
+namespace {
+
+int Det(const SignedPermutation& c) {
+  return c[0] * (c[4] * c[8] - c[5] * c[7]) - c[1] * (c[3] * c[8] - c[5] * c[6]) +
+         c[2] * (c[3] * c[7] - c[4] * c[6]);
+}
+
+// Row r of a signed permutation as (perm[r], sign[r]): its one non-zero entry.
+void ToRows(const SignedPermutation& c, int* perm, double* sign) {
+  for (int r = 0; r < 3; ++r) {
+    for (int k = 0; k < 3; ++k) {
+      if (c[3 * r + k] != 0) perm[r] = k, sign[r] = c[3 * r + k];
+    }
+  }
+}
+
+// The factor that takes an angular rate from one unit to the other.
+double UnitFactor(AngleUnit from, AngleUnit to) {
+  if (from == to) return 1;
+  return to == AngleUnit::kDegrees ? kDegPerRad : kRadPerDeg;
+}
+
+std::string Describe(const RecordItem& item, const Spec& spec, size_t index) {
+  return absl::StrCat(item.label, " (", ItemKindName(spec.items[index].kind), ":",
+                      ItemAxesWord(spec.items[index].axes), ")");
+}
+
+ItemPlan PlanItem(const ItemSpec& from, const ItemSpec& to, const ItemSpec* before_from,
+                  const ItemSpec* before_to, const FrameChange* change) {
+  ItemPlan it;
+  it.kind = from.kind;
+  it.dim = from.kind == ItemKind::kCovariance6 ? 6 : 3;
+  int perm[3] = {0, 1, 2};
+  double sign[3] = {1, 1, 1};
+  int det = 1;
+  if (change != nullptr) {
+    const SignedPermutation& c =
+        from.axes == ItemAxes::kWorld ? change->world_change() : change->body_change();
+    ToRows(c, perm, sign);
+    det = Det(c);
+  }
+  // Axial components map by det(C)·C (docs/conventions.md §8).
+  const double axial = InfoOf(from.kind).axial ? det : 1;
+  for (int r = 0; r < 3; ++r) {
+    it.perm[r] = perm[r];
+    it.sign[r] = from.kind == ItemKind::kCovariance6 ? sign[r] : sign[r] * axial;
+    it.perm[r + 3] = perm[r] + 3;  // cov6's rotations: like an angvel
+    it.sign[r + 3] = sign[r] * axial;
+  }
+  if (from.kind == ItemKind::kAngularVelocity) it.scale = UnitFactor(from.unit, to.unit);
+  if (from.kind == ItemKind::kCovariance && before_from->kind == ItemKind::kAngularVelocity) {
+    const double f = UnitFactor(before_from->unit, before_to->unit);
+    it.scale = f * f;
+  }
+  if (from.axes != to.axes) {
+    it.reexpress = to.axes == ItemAxes::kWorld ? Reexpress::kToWorld : Reexpress::kToBody;
+  }
+  it.copy = it.scale == 1 && it.reexpress == Reexpress::kNone;
+  for (int r = 0; r < it.dim; ++r) it.copy = it.copy && it.perm[r] == r && it.sign[r] == 1;
+  return it;
+}
+
+// Element (i, j) of a symmetric n×n matrix read from its upper triangle.
+inline double Upper(const double* a, int n, int i, int j) {
+  return i <= j ? a[i * n + j] : a[j * n + i];
+}
+
+void ConvertVector(const ItemPlan& it, const double* a, const double* r, double* b) {
+  if (it.copy) {
+    b[0] = a[0], b[1] = a[1], b[2] = a[2];
+    return;
+  }
+  double u[3];
+  for (int k = 0; k < 3; ++k) u[k] = it.sign[k] * a[it.perm[k]] * it.scale;
+  switch (it.reexpress) {
+    case Reexpress::kNone:
+      b[0] = u[0], b[1] = u[1], b[2] = u[2];
+      return;
+    case Reexpress::kToWorld:  // R·u
+      for (int k = 0; k < 3; ++k)
+        b[k] = r[3 * k] * u[0] + r[3 * k + 1] * u[1] + r[3 * k + 2] * u[2];
+      return;
+    case Reexpress::kToBody:  // Rᵀ·u
+      for (int k = 0; k < 3; ++k) b[k] = r[k] * u[0] + r[3 + k] * u[1] + r[6 + k] * u[2];
+      return;
+  }
+}
+
+// out = M·B·Mᵀ for 3×3 blocks with row strides `bs` and `os`, M = R or Rᵀ.
+void Congruence(const double* r, bool transpose, const double* b, int bs, double* out, int os) {
+  double m[9];
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) m[3 * i + j] = transpose ? r[3 * j + i] : r[3 * i + j];
+  }
+  double t[9];  // M·B
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      t[3 * i + j] = m[3 * i] * b[j] + m[3 * i + 1] * b[bs + j] + m[3 * i + 2] * b[2 * bs + j];
+    }
+  }
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      out[i * os + j] =
+          t[3 * i] * m[3 * j] + t[3 * i + 1] * m[3 * j + 1] + t[3 * i + 2] * m[3 * j + 2];
+    }
+  }
+}
+
+void ConvertCovariance(const ItemPlan& it, const double* a, const double* r, double* b) {
+  const int n = it.dim;
+  double s[36];  // C Σ Cᵀ, scaled, from Σ's upper triangle: exactly symmetric
+  for (int i = 0; i < n; ++i) {
+    for (int j = i; j < n; ++j) {
+      s[i * n + j] = s[j * n + i] =
+          it.sign[i] * it.sign[j] * it.scale * Upper(a, n, it.perm[i], it.perm[j]);
+    }
+  }
+  if (it.reexpress == Reexpress::kNone) {
+    std::copy(s, s + n * n, b);
+    return;
+  }
+  const bool transpose = it.reexpress == Reexpress::kToBody;
+  for (int bi = 0; bi < n; bi += 3) {
+    for (int bj = bi; bj < n; bj += 3) {
+      double t[9];
+      Congruence(r, transpose, s + bi * n + bj, n, t, 3);
+      for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+          // A diagonal block keeps its upper triangle; the lower blocks mirror the upper.
+          const double v = bi == bj && j < i ? t[3 * j + i] : t[3 * i + j];
+          b[(bi + i) * n + bj + j] = v;
+          b[(bj + j) * n + bi + i] = v;
+        }
+      }
+    }
+  }
+}
+
+bool CheckCovariance(const double* a, int n, int index, SampleStatus* st) {
+  double largest = 0;
+  for (int k = 0; k < n * n; ++k) largest = std::max(largest, std::fabs(a[k]));
+  if (largest == 0) return true;  // all zero: ROS's "unknown", passed through
+  const double tol = kCovarianceTolerance * largest;
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const double d = std::fabs(a[i * n + j] - a[j * n + i]);
+      if (d > tol)
+        return Reject(st, SampleError::kCovarianceNotSymmetric, d / largest, index + i * n + j);
+    }
+  }
+  // Σ + tol·I is positive definite (Cholesky succeeds) for every Σ whose eigenvalues are ≥ −tol.
+  double l[36];
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) l[i * n + j] = Upper(a, n, i, j) + (i == j ? tol : 0);
+  }
+  for (int j = 0; j < n; ++j) {
+    double d = l[j * n + j];
+    for (int k = 0; k < j; ++k) d -= l[j * n + k] * l[j * n + k];
+    if (!(d > 0)) {
+      return Reject(st, SampleError::kCovarianceNotPositiveSemidefinite, SmallestEigenvalue(a, n),
+                    index);
+    }
+    const double root = std::sqrt(d);
+    l[j * n + j] = root;
+    for (int i = j + 1; i < n; ++i) {
+      double v = l[i * n + j];
+      for (int k = 0; k < j; ++k) v -= l[i * n + k] * l[j * n + k];
+      l[i * n + j] = v / root;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+absl::StatusOr<RecordPlan> MakeRecordPlan(const Spec& from, const Spec& to,
+                                          const FrameChange* change) {
+  auto fail = [&](absl::string_view what) {
+    return absl::InvalidArgumentError(absl::StrCat("from spec '", FormatSpec(from),
+                                                   "' and to spec '", FormatSpec(to), "' ", what));
+  };
+  const char kSame[] = "; both sides list the same items in the same order (names may differ)";
+  if (from.has_orientation != to.has_orientation) {
+    return fail(absl::StrCat("disagree on the orientation: ", from.has_orientation ? "from" : "to",
+                             " has one, ", from.has_orientation ? "to" : "from", " has none",
+                             kSame));
+  }
+  if (from.items.size() != to.items.size()) {
+    return fail(absl::StrCat("list ", from.items.size(), " and ", to.items.size(),
+                             " items after the orientation", kSame));
+  }
+  const std::vector<RecordItem> in_items = RecordItems(from), out_items = RecordItems(to);
+  const size_t first = from.has_orientation ? 1 : 0;
+  RecordPlan p;
+  p.has_orientation = from.has_orientation;
+  p.in_orientation = OrientationValueCount(from);
+  p.out_orientation = OrientationValueCount(to);
+  p.in_width = ValueCount(from);
+  p.out_width = ValueCount(to);
+  for (size_t i = 0; i < from.items.size(); ++i) {
+    const ItemSpec& f = from.items[i];
+    const ItemSpec& t = to.items[i];
+    const RecordItem& fi = in_items[first + i];
+    const RecordItem& ti = out_items[first + i];
+    if (f.kind != t.kind) {
+      return fail(absl::StrCat("differ at item ", first + i + 1, ": ", Describe(fi, from, i),
+                               " in from, ", Describe(ti, to, i), " in to", kSame));
+    }
+    if (f.axes != t.axes && !from.has_orientation) {
+      return fail(absl::StrCat("re-express ", Describe(fi, from, i), " in ", ItemAxesWord(t.axes),
+                               " axes, but the record has no orientation to do it by: keep the "
+                               "axes word, or add the orientation to both sides"));
+    }
+    ItemPlan it = PlanItem(f, t, i > 0 ? &from.items[i - 1] : nullptr,
+                           i > 0 ? &to.items[i - 1] : nullptr, change);
+    it.in_offset = fi.offset - p.in_orientation;
+    it.out_offset = ti.offset - p.out_orientation;
+    p.needs_rotation = p.needs_rotation || it.reexpress != Reexpress::kNone;
+    p.items.push_back(it);
+  }
+  return p;
+}
+
+bool CheckItems(const RecordPlan& p, const double* items, SampleStatus* st) {
+  const int count = p.in_width - p.in_orientation;
+  for (int k = 0; k < count; ++k) {
+    if (!std::isfinite(items[k])) {
+      return Reject(st, SampleError::kNonFinite, items[k], p.in_orientation + k);
+    }
+  }
+  for (const ItemPlan& it : p.items) {
+    if (it.kind != ItemKind::kCovariance && it.kind != ItemKind::kCovariance6) continue;
+    const double* a = items + it.in_offset;
+    if (a[0] == -1) continue;  // not provided (sensor_msgs/Imu): passed through
+    if (!CheckCovariance(a, it.dim, p.in_orientation + it.in_offset, st)) return false;
+  }
+  return true;
+}
+
+void ConvertItems(const RecordPlan& p, const double* in, const double* r, double* out,
+                  SampleStatus* st) {
+  for (const ItemPlan& it : p.items) {
+    const double* a = in + it.in_offset;
+    double* b = out + it.out_offset;
+    if (it.kind == ItemKind::kVector || it.kind == ItemKind::kAngularVelocity) {
+      ConvertVector(it, a, r, b);
+    } else if (a[0] == -1) {
+      std::copy(a, a + it.dim * it.dim, b);
+      st->flags |= SampleStatus::kCovarianceNotProvided;
+    } else {
+      ConvertCovariance(it, a, r, b);
+    }
+  }
+}
+
+double SmallestEigenvalue(const double* m, int n) {
+  double a[36];
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) a[i * n + j] = Upper(m, n, i, j);
+  }
+  for (int sweep = 0; sweep < 64; ++sweep) {
+    double off = 0, diag = 0;
+    for (int i = 0; i < n; ++i) {
+      diag += a[i * n + i] * a[i * n + i];
+      for (int j = i + 1; j < n; ++j) off += a[i * n + j] * a[i * n + j];
+    }
+    if (off <= 1e-32 * diag || off == 0) break;
+    for (int p = 0; p < n; ++p) {
+      for (int q = p + 1; q < n; ++q) {
+        const double apq = a[p * n + q];
+        if (apq == 0) continue;
+        // The rotation in the (p, q) plane that zeroes a_pq.
+        const double theta = (a[q * n + q] - a[p * n + p]) / (2 * apq);
+        const double t = (theta >= 0 ? 1.0 : -1.0) / (std::fabs(theta) + std::hypot(theta, 1.0));
+        const double c = 1 / std::hypot(t, 1.0), s = t * c;
+        for (int k = 0; k < n; ++k) {
+          const double akp = a[k * n + p], akq = a[k * n + q];
+          a[k * n + p] = c * akp - s * akq;
+          a[k * n + q] = s * akp + c * akq;
+        }
+        for (int k = 0; k < n; ++k) {
+          const double apk = a[p * n + k], aqk = a[q * n + k];
+          a[p * n + k] = c * apk - s * aqk;
+          a[q * n + k] = s * apk + c * aqk;
+        }
+      }
+    }
+  }
+  double smallest = a[0];
+  for (int i = 1; i < n; ++i) smallest = std::min(smallest, a[i * n + i]);
+  return smallest;
+}
+
+}  // namespace orient::internal
