@@ -2,7 +2,8 @@
 # `make demo`: starts orientd on a free loopback port, runs both samples end to end against it,
 # and stops it.
 #   1. the sensor log: a real PX4 flight (quat@ned) streamed into ROS rpy:deg@ros, by the C++
-#      sample and, for its first rows, by the `orient` CLI;
+#      sample and, for its first rows, by the `orient` CLI; then its IMU joined to the attitude
+#      as one record, into the ROS world, where the mean specific force is gravity, up;
 #   2. the game stream: a Unity head-tracking stream at 72 Hz fed through the Python client's
 #      stream() into ROS quaternions, with a PNG plot of the angles before and after.
 # Outputs land in BUILD_DIR/demo/.
@@ -35,8 +36,9 @@ fi
 echo "== orientd on $ADDR: $("$BUILD_DIR/bin/orient" health --server="$ADDR")"
 
 echo
-echo "== 1. Sensor log: a PX4 flight log (NED/FRD) into ROS ENU/FLU roll/pitch/yaw"
-"$BUILD_DIR/bin/orient_sensor_log" --server="$ADDR" --output="$OUT/px4_attitude_ros.csv"
+echo "== 1. Sensor log: a PX4 flight log (NED/FRD) into ROS ENU/FLU roll/pitch/yaw, and its IMU"
+"$BUILD_DIR/bin/orient_sensor_log" --server="$ADDR" --output="$OUT/px4_attitude_ros.csv" \
+  --imu_output="$OUT/px4_imu_ros.csv"
 echo
 echo "-- the same log through the CLI (time and quaternion columns, first 5 rows):"
 head -n 6 client/examples/data/px4_x21_attitude.csv | cut -d, -f1,5-8 |

@@ -231,6 +231,7 @@ bool KnownItemAxes(ItemAxes a) { return static_cast<size_t>(a) < ItemAxesCatalog
 // "vec:body", "angvel:world:deg": an item's own text, without its name.
 std::string ItemText(const ItemSpec& item) {
   std::string s = absl::StrCat(ItemKindName(item.kind), ":", ItemAxesWord(item.axes));
+  if (item.derived) absl::StrAppend(&s, ":", kDerivedWord);
   if (item.unit == AngleUnit::kDegrees) absl::StrAppend(&s, ":", FindOption("deg")->word);
   return s;
 }
@@ -276,10 +277,22 @@ absl::Status CheckRecord(const Spec& spec) {
   for (size_t i = 0; i < spec.items.size(); ++i) {
     const ItemSpec& item = spec.items[i];
     if (!item.name.empty()) ORIENT_RETURN_IF_ERROR(CheckName(item.name));
-    if (!InfoOf(item.kind).follows_vector) continue;
     const ItemSpec* before = i > 0 ? &spec.items[i - 1] : nullptr;
-    const bool vector = before != nullptr && (before->kind == ItemKind::kVector ||
-                                              before->kind == ItemKind::kAngularVelocity);
+    if (item.derived) {
+      if (!InfoOf(item.kind).derivable || !spec.has_orientation) {
+        return absl::InvalidArgumentError(absl::StrCat(labels[first + i], " (", ItemText(item),
+                                                       "): only an angvel can be derived, from the "
+                                                       "orientation of the same record"));
+      }
+    } else if (before != nullptr && before->derived && !InfoOf(item.kind).follows_vector) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(labels[first + i], " (", ItemText(item),
+                       ") follows a derived item: derived items come last in a record"));
+    }
+    if (!InfoOf(item.kind).follows_vector) continue;
+    const bool vector =
+        before != nullptr && !before->derived &&
+        (before->kind == ItemKind::kVector || before->kind == ItemKind::kAngularVelocity);
     if (!vector || before->axes != item.axes) {
       return absl::InvalidArgumentError(absl::StrCat(
           labels[first + i], " (", ItemText(item),
@@ -353,6 +366,9 @@ absl::StatusOr<ItemSpec> ParseItemWords(ItemKind kind, absl::Span<const absl::st
     if (std::optional<ItemAxes> a = ItemAxesFromWord(word)) {
       ORIENT_RETURN_IF_ERROR(once(axes_word, word, "axes word"));
       item.axes = *a;
+    } else if (info.derivable && word == kDerivedWord) {
+      if (item.derived) return absl::InvalidArgumentError("option 'derived' is given twice");
+      item.derived = true;
     } else if (info.takes_unit && unit != nullptr && unit->group == OptionGroup::kUnit) {
       ORIENT_RETURN_IF_ERROR(once(unit_word, word, "unit"));
       item.unit = static_cast<AngleUnit>(unit->value);
@@ -545,7 +561,7 @@ absl::StatusOr<ItemSpec> BuildItem(const ItemFields& f) {
                : absl::StrCat("axes: not set; ", info.name,
                               " needs its axes, body or world (there is no default)"));
   }
-  ItemSpec item{*f.kind, *f.axes, AngleUnit::kRadians, f.name};
+  ItemSpec item{*f.kind, *f.axes, AngleUnit::kRadians, f.name, f.derived};
   if (f.unit) {
     const OptionInfo* o = FindOption(OptionGroup::kUnit, static_cast<uint8_t>(*f.unit));
     if (o == nullptr) {
@@ -596,7 +612,10 @@ absl::StatusOr<Spec> BuildSpec(const SpecFields& f) {
   }
   for (size_t i = 0; i < f.items.size(); ++i) {
     absl::StatusOr<ItemSpec> item = BuildItem(f.items[i]);
-    if (!item.ok()) return InField(absl::StrCat("items[", i, "].", ""), item.status());
+    if (!item.ok()) {
+      return absl::Status(item.status().code(),
+                          absl::StrCat("items[", i, "].", item.status().message()));
+    }
     spec.items.push_back(*std::move(item));
   }
   ORIENT_ASSIGN_OR_RETURN(spec.frame, FrameFromFields(f));

@@ -50,7 +50,7 @@ absl::Status StreamSession::HandleSpecs(const v1::ConvertStreamRequest& req) {
                             StreamConverter::Create(entry->converter, stream_options_));
     stream_.emplace(std::move(s));
   } else {
-    stream_->SetConverter(entry->converter);
+    ORIENT_RETURN_IF_ERROR(stream_->SetConverter(entry->converter));
     ++spec_changes_;
   }
   entry_ = std::move(entry);

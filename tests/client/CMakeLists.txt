@@ -33,3 +33,5 @@ orient_client_test(load_balancing_test)
 orient_client_test(loss_test)
 orient_client_test(csv_test)
 orient_client_test(time_column_test)
+# Records (docs/conventions.md §8) through the CLI: columns, headers, bad items, describe.
+orient_client_test(record_cli_test)

@@ -35,6 +35,12 @@ def test_game_stream_into_ros_with_a_plot(orientd: str, tmp_path, rate: float) -
     assert q.shape == (s["samples"], 4)
     np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0, atol=1e-14)
     assert (q[:, 3] >= 0).all()  # canonical: w >= 0 (x y z w order)
+    # The position item: Unity (x east, y up, z north) -> ROS (east, north, up), exactly.
+    p = s["ros_positions"]
+    assert p.shape == (s["samples"], 3)
+    assert s["position_deviation_m"] == 0.0
+    np.testing.assert_array_equal(p, s["unity_positions"][:, [0, 2, 1]])
+    assert 1.6 < p[:, 2].min() and p[:, 2].max() < 1.8  # eye height, up in ROS
     data = png.read_bytes()
     assert data.startswith(b"\x89PNG\r\n\x1a\n") and len(data) > 10000
 
@@ -48,7 +54,8 @@ def test_game_stream_command_line(orientd: str, tmp_path) -> None:
     )
     assert r.returncode == 0, r.stderr
     assert "game stream: 72 samples at 72 Hz" in r.stdout
-    assert "quat:xyzw@unity -> quat:xyzw@ros" in r.stdout
+    assert "quat:xyzw+head=vec:world@unity -> quat:xyzw+head=vec:world@ros" in r.stdout
+    assert "first position: unity" in r.stdout and "; position (x, z, y): 0 m" in r.stdout
     assert png.exists()
 
 

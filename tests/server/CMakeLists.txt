@@ -62,3 +62,8 @@ foreach(_unit log_test metrics_test)
     orient_warnings)
   gtest_discover_tests(server_${_unit} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 LABELS server)
 endforeach()
+# Records (docs/conventions.md §8) against Eigen, and the real PX4 log of client/examples/data.
+orient_server_test(record_test)
+target_link_libraries(server_record_test PRIVATE Orient::testing)
+target_compile_definitions(server_record_test PRIVATE
+  ORIENT_TEST_EXAMPLE_DATA="${PROJECT_SOURCE_DIR}/client/examples/data")

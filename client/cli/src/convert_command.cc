@@ -212,7 +212,8 @@ std::string LineList(const std::vector<int64_t>& lines, int64_t total) {
   return s;
 }
 
-// "samples_in=… samples_out=… errors=… (timestamp_out_of_order=2) gimbal_locked=… gaps=…".
+// "samples_in=… samples_out=… errors=… (timestamp_out_of_order=2) gimbal_locked=… gaps=…",
+// then "covariances_not_provided=…" when a record's covariances came as "not provided".
 std::string SummaryLine(const v1::StreamSummary& s) {
   std::string kinds;
   for (const v1::SampleErrorCount& c : s.errors_by_code()) {
@@ -221,10 +222,13 @@ std::string SummaryLine(const v1::StreamSummary& s) {
     absl::ConsumePrefix(&short_name, "sample_error_code_");
     absl::StrAppend(&kinds, kinds.empty() ? "" : " ", short_name, "=", c.count());
   }
-  return absl::StrCat("samples_in=", s.samples_in(), " samples_out=", s.samples_out(),
-                      " errors=", s.errors(), kinds.empty() ? "" : absl::StrCat(" (", kinds, ")"),
-                      " gimbal_locked=", s.gimbal_locked(), " gaps=", s.gaps(),
-                      " skipped_grid_points=", s.skipped_grid_points());
+  return absl::StrCat(
+      "samples_in=", s.samples_in(), " samples_out=", s.samples_out(), " errors=", s.errors(),
+      kinds.empty() ? "" : absl::StrCat(" (", kinds, ")"), " gimbal_locked=", s.gimbal_locked(),
+      " gaps=", s.gaps(), " skipped_grid_points=", s.skipped_grid_points(),
+      s.covariances_not_provided() == 0
+          ? ""
+          : absl::StrCat(" covariances_not_provided=", s.covariances_not_provided()));
 }
 
 // ---------------------------------------------------------------------------------------

@@ -50,6 +50,26 @@ void AppendRepresentations(const v1::DescribeResponse& d, std::string* s) {
   }
 }
 
+// The record items (docs/conventions.md §8), laid out as the representations are.
+void AppendItemKinds(const v1::DescribeResponse& d, std::string* s) {
+  if (d.item_kinds().empty()) return;
+  absl::StrAppend(
+      s, "\nRecord items (+[NAME=]KIND:AXES after the orientation; values NAME.COMPONENT)\n");
+  for (const v1::ItemKindInfo& k : d.item_kinds()) {
+    const std::string components =
+        k.component_names_size() <= 3
+            ? absl::StrJoin(k.component_names(), " ")
+            : absl::StrCat(k.component_names(0), " ", k.component_names(1), " ... ",
+                           k.component_names(k.component_names_size() - 1));
+    absl::StrAppend(
+        s, absl::StrFormat("  %-10s %-2d values %-17s options: %s%s\n", k.name(), k.value_count(),
+                           components,
+                           k.options().empty() ? std::string("-") : absl::StrJoin(k.options(), " "),
+                           k.axial() ? " (axial)" : ""));
+    if (!k.description().empty()) AppendWrapped(s, k.description(), 13, kWidth);
+  }
+}
+
 void AppendSequences(const v1::DescribeResponse& d, std::string* s) {
   if (d.sequences().empty()) return;
   absl::StrAppend(s, "\nEuler sequences (euler:SEQ; UPPERCASE intrinsic, lowercase extrinsic)\n");
@@ -122,10 +142,17 @@ void AppendLimits(const v1::DescribeResponse& d, std::string* s) {
   if (d.has_tolerances()) {
     const v1::Tolerances& t = d.tolerances();
     absl::StrAppend(
-        s, absl::StrFormat("Tolerances: quaternion norm >= %g; matrix orthonormal within %g; "
-                           "gimbal lock within %g rad\n",
-                           t.min_quaternion_norm(), t.orthonormal_tolerance(),
-                           t.gimbal_lock_tolerance_rad()));
+        s,
+        absl::StrFormat("Tolerances: quaternion norm >= %g; matrix orthonormal within %g; "
+                        "gimbal lock within %g rad",
+                        t.min_quaternion_norm(), t.orthonormal_tolerance(),
+                        t.gimbal_lock_tolerance_rad()),
+        t.covariance_tolerance() > 0
+            ? absl::StrFormat("; covariances symmetric and positive semi-definite within %g "
+                              "of their largest entry",
+                              t.covariance_tolerance())
+            : "",
+        "\n");
   }
 }
 
@@ -141,6 +168,7 @@ std::string FormatDescribe(const v1::DescribeResponse& d) {
     }
   }
   AppendRepresentations(d, &s);
+  AppendItemKinds(d, &s);
   AppendSequences(d, &s);
   AppendOptionsAndUnits(d, &s);
   AppendFrames(d, &s);

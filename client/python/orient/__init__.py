@@ -5,10 +5,12 @@
 ...     client.convert([[1, 0, 0, 0]], "quat@ned", "ypr:deg@ros")   # level, facing north
 array([[90.,  0.,  0.]])
 
-The public API: :class:`Client` (``convert``, ``stream``, ``describe``, ``health``), the result
-types :class:`StreamResult` (with :class:`Gap` and :class:`StreamSummary` for streams with
-``continuous`` / ``resample_hz`` / ``max_gap_s``), :class:`SampleError`,
-:class:`ConversionInfo`, :class:`Batch`,
+The public API: :class:`Client` (``convert``, ``convert_records``, ``conversion``, ``stream``,
+``describe``, ``health``), the result types :class:`StreamResult` (with :class:`Gap` and
+:class:`StreamSummary` for streams with ``continuous`` / ``resample_hz`` / ``max_gap_s``),
+:class:`RecordResult`, :class:`SampleError`, :class:`ConversionInfo`, :class:`Batch`, a
+record's :class:`Items` by label or index and their :class:`RecordItem` layout
+(docs/conventions.md §8),
 and the errors, all :class:`OrientError` carrying the gRPC status code and the server's
 message. Conventions: docs/conventions.md.
 """
@@ -27,7 +29,16 @@ from orient.errors import (
     UnauthenticatedError,
     UnavailableError,
 )
-from orient.results import Batch, ConversionInfo, Gap, SampleError, StreamResult, StreamSummary
+from orient.records import Items, RecordItem
+from orient.results import (
+    Batch,
+    ConversionInfo,
+    Gap,
+    RecordResult,
+    SampleError,
+    StreamResult,
+    StreamSummary,
+)
 
 __version__ = "0.1.0"
 
@@ -35,6 +46,9 @@ __all__ = [
     "Client",
     "Batch",
     "ConversionInfo",
+    "RecordResult",
+    "Items",
+    "RecordItem",
     "SampleError",
     "StreamResult",
     "StreamSummary",

@@ -18,10 +18,20 @@ from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
 
 from orient._proto import convert_pb2, spec_pb2
 from orient.errors import invalid_argument
+from orient.records import RecordItem
 from orient.results import ConversionInfo, Gap, SampleError, StreamSummary
 
 # The enum's names, e.g. SAMPLE_ERROR_CODE_NON_FINITE, from the generated descriptor.
 _SAMPLE_ERROR_NAMES = convert_pb2.SampleErrorCode
+
+# ItemKind as the spec text names it; the orientation has no kind on the wire.
+_ITEM_KINDS = {
+    spec_pb2.ITEM_KIND_UNSPECIFIED: "orientation",
+    spec_pb2.ITEM_KIND_VECTOR: "vec",
+    spec_pb2.ITEM_KIND_ANGULAR_VELOCITY: "angvel",
+    spec_pb2.ITEM_KIND_COVARIANCE: "cov",
+    spec_pb2.ITEM_KIND_COVARIANCE6: "cov6",
+}
 
 
 def spec(text: str) -> spec_pb2.Spec:
@@ -214,6 +224,7 @@ def summary(response: convert_pb2.ConvertStreamResponse) -> Optional[StreamSumma
         gimbal_locked=s.gimbal_locked,
         gaps=s.gaps,
         skipped_grid_points=s.skipped_grid_points,
+        covariances_not_provided=s.covariances_not_provided,
     )
 
 
@@ -249,6 +260,17 @@ def _error_name(code: int) -> str:
         return str(code)
 
 
+def record_items(items: Any, width: int) -> List[RecordItem]:
+    """Returns a wire list of RecordItemInfo as RecordItems (docs/conventions.md §8); from a
+    server that predates records (no items), one orientation item of the whole width."""
+    if not len(items):
+        return [RecordItem("orientation", "orientation", 0, width)] if width else []
+    return [
+        RecordItem(i.label, _ITEM_KINDS.get(i.kind, str(i.kind)), i.offset, i.width)
+        for i in items
+    ]
+
+
 def conversion_info(info: convert_pb2.ConversionInfo) -> ConversionInfo:
     """Returns the dataclass for a wire ConversionInfo."""
     return ConversionInfo(
@@ -258,4 +280,6 @@ def conversion_info(info: convert_pb2.ConversionInfo) -> ConversionInfo:
         output_width=info.output_width,
         input_names=list(info.input_value_names),
         output_names=list(info.output_value_names),
+        input_items=record_items(info.input_items, info.input_width),
+        output_items=record_items(info.output_items, info.output_width),
     )

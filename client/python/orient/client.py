@@ -8,8 +8,10 @@ array([[90.,  0.,  0.]])
 Specs are text, exactly as the docs and the CLI write them: ``REPR[:OPTION]...[@FRAME]``, e.g.
 ``"quat"`` (w x y z), ``"quat:xyzw@unity"``, ``"euler:ZYX:deg@ned"``, ``"rpy:deg@ros"``,
 ``"matrix:colmajor"``. An orientation is the rotation taking body coordinates to world
-coordinates (docs/conventions.md). The client never converts anything itself: every number
-comes from the server.
+coordinates (docs/conventions.md). A spec may be a record, an orientation and items that change
+frame with it, the frame once at the end (docs/conventions.md §8):
+``"quat+gyro=angvel:body+accel=vec:body@ned"``; :meth:`Client.convert_records` returns its
+items by name. The client never converts anything itself: every number comes from the server.
 """
 
 from __future__ import annotations
@@ -19,7 +21,19 @@ import functools
 import json
 import os
 import pathlib
-from typing import Any, Deque, Iterable, Iterator, List, Optional, Tuple, Type, Union
+from typing import (
+    Any,
+    Deque,
+    Dict,
+    Iterable,
+    Iterator,
+    List,
+    Mapping,
+    Optional,
+    Tuple,
+    Type,
+    Union,
+)
 
 import grpc
 import numpy as np
@@ -36,7 +50,8 @@ from orient.errors import (
     from_rpc_error,
     invalid_argument,
 )
-from orient.results import Batch, SampleError, StreamResult
+from orient.records import RecordItem, assemble
+from orient.results import Batch, ConversionInfo, RecordResult, SampleError, StreamResult
 
 __all__ = ["Client"]
 
@@ -146,6 +161,8 @@ class Client:
             request_serializer=convert_pb2.ConvertRequest.SerializeToString,
             response_deserializer=_wire.parse_convert_response,
         )
+        # conversion()'s answers, by (from, to) text.
+        self._layouts: Dict[Tuple[str, str], ConversionInfo] = {}
         self._closed = False
 
     @property
@@ -172,7 +189,7 @@ class Client:
 
     def convert(
         self,
-        values: ArrayLike,
+        values: Union[ArrayLike, Mapping[Union[str, int], ArrayLike]],
         from_spec: str,
         to_spec: str,
         *,
@@ -181,24 +198,96 @@ class Client:
         """Converts samples from one spec to another.
 
         ``values`` is array-like of shape (N, k), k the input spec's value count in its order
-        (4 for ``quat``, 3 for ``ypr``, 9 for ``matrix``, …), or a single sample of shape (k,).
-        Returns a float64 array of shape (N, m) (or (m,) for a single sample) in the output
-        spec's value order. Inputs larger than ``batch_size`` go as several calls.
+        (4 for ``quat``, 3 for ``ypr``, 9 for ``matrix``, …, a record's items after its
+        orientation: docs/conventions.md §8), or a single sample of shape (k,). A record may
+        also come as a dict of its items keyed by label or index (see
+        :meth:`convert_records`). Returns a float64 array of shape (N, m) (or (m,) for a
+        single sample) in the output spec's value order. Inputs larger than ``batch_size`` go
+        as several calls.
 
-        Rejected samples (NaN, a zero quaternion, a matrix that is not a rotation, …): with
+        Rejected samples (NaN, a zero quaternion, a matrix that is not a rotation, a
+        covariance that is not symmetric or not positive semi-definite, …): with
         ``on_error="raise"`` (the default) a :class:`BadSamplesError` lists them all, with
         their row indices, and carries the result; with ``on_error="nan"`` their rows are NaN.
 
         Raises :class:`InvalidArgumentError` for a bad spec (the server's message names the
-        word) or values whose shape does not fit the spec, :class:`UnavailableError` when no
-        server answers, :class:`DeadlineExceededError` when ``timeout`` passes.
+        word), specs whose items differ, or values whose shape does not fit the spec,
+        :class:`UnavailableError` when no server answers, :class:`DeadlineExceededError` when
+        ``timeout`` passes.
         """
+        result = self._convert_rows(values, from_spec, to_spec, on_error)
+        if result.errors and on_error == "raise":
+            raise BadSamplesError(result.errors, result.values)
+        return result.values
+
+    def convert_records(
+        self,
+        values: Union[ArrayLike, Mapping[Union[str, int], ArrayLike]],
+        from_spec: str,
+        to_spec: str,
+        *,
+        on_error: str = "raise",
+    ) -> RecordResult:
+        """Converts records (docs/conventions.md §8) and returns them with their items.
+
+        As :meth:`convert`, but returns a :class:`RecordResult`: ``values`` (N, m) as
+        :meth:`convert` returns them, ``items`` the output items by label or index
+        (``result.items["gyro"]`` (N, 3), ``result.items["cov1"]`` (N, 3, 3),
+        ``result.items[0]`` the orientation (N, width)), ``errors`` and ``conversion``.
+
+        ``values`` is the (N, k) rows, or a dict of the ``from`` spec's items keyed by label
+        or index, each (N, *shape) or (N, width) — e.g. ``{"orientation": q, "gyro": w,
+        "accel": a}`` — assembled in the spec's order (one sample: each item without N). A
+        sequence of items is not accepted: a list of lists already means rows. Every item must
+        be given once; a dict costs one extra call, the first time a pair of specs is seen, to
+        learn the layout (:meth:`conversion`).
+
+        With ``on_error="raise"`` a :class:`BadSamplesError` carries this result as
+        ``result``; with ``"nan"`` the rejected rows are NaN and listed in ``errors``.
+        """
+        result = self._convert_rows(values, from_spec, to_spec, on_error)
+        if result.errors and on_error == "raise":
+            raise BadSamplesError(result.errors, result.values, result)
+        return result
+
+    def conversion(self, from_spec: str, to_spec: str) -> ConversionInfo:
+        """Returns how the server reads a pair of specs — canonical texts, widths, value names,
+        each item's offset and width — by converting no samples. Cached per pair. Raises
+        :class:`InvalidArgumentError` for a bad spec or specs whose items differ."""
+        key = (from_spec, to_spec)
+        info = self._layouts.get(key)
+        if info is None:
+            request = convert_pb2.ConvertRequest(
+                **{"from": _wire.spec(from_spec), "to": _wire.spec(to_spec)}
+            )
+            response, _ = self._unary(self._convert, request)
+            info = _wire.conversion_info(response.conversion)
+            if len(self._layouts) >= 256:  # a bound for callers that make up specs
+                self._layouts.clear()
+            self._layouts[key] = info
+        return info
+
+    def _rows(
+        self, values: Any, from_spec: str, to_spec: str, what: str = "values"
+    ) -> Tuple[np.ndarray, bool]:
+        """The (N, k) input rows of ``values``, assembled from a dict of items if need be,
+        and whether they were a single sample."""
+        if isinstance(values, Mapping):
+            info = self.conversion(from_spec, to_spec)
+            return assemble(values, info.input_items, info.input_width, what)
+        return _wire.as_samples(values, what)
+
+    def _convert_rows(
+        self, values: Any, from_spec: str, to_spec: str, on_error: str
+    ) -> RecordResult:
+        """Converts every row, batch_size at a time; NaN rows for the rejected samples."""
         if on_error not in ("raise", "nan"):
             raise invalid_argument(f"on_error={on_error!r} is not one of 'raise', 'nan'")
-        samples, single = _wire.as_samples(values)
+        samples, single = self._rows(values, from_spec, to_spec)
         n, k = samples.shape
         request_from, request_to = _wire.spec(from_spec), _wire.spec(to_spec)
         out: Optional[np.ndarray] = None
+        info: Any = None
         errors: List[SampleError] = []
         start = 0
         while True:
@@ -206,8 +295,8 @@ class Client:
             request = convert_pb2.ConvertRequest(**{"from": request_from, "to": request_to})
             _wire.fill_batch(request.batch, chunk, None)
             response, packed = self._unary(self._convert, request)
-            info = response.conversion
             if out is None:
+                info = response.conversion
                 if k != info.input_width and (n > 0 or k != 0):
                     raise invalid_argument(
                         f"values have {k} columns, but spec '{getattr(info, 'from')}' takes "
@@ -228,9 +317,11 @@ class Client:
             if start >= n:
                 break
         assert out is not None
-        if errors and on_error == "raise":
-            raise BadSamplesError(errors, out[0] if single else out)
-        return out[0] if single else out
+        return RecordResult(
+            values=out[0] if single else out,
+            conversion=_wire.conversion_info(info),
+            errors=errors,
+        )
 
     def describe(self) -> describe_pb2.DescribeResponse:
         """Returns what the server supports: every representation with its value names,
@@ -276,7 +367,10 @@ class Client:
         the specs from that batch on. Yields one :class:`StreamResult` per batch, in order,
         as the answers arrive: the values (n, m), the gimbal-lock flags, the per-sample
         errors (a bad sample never ends the stream), the timestamps, and the conversion on
-        the first result and after a spec change.
+        the first result and after a spec change. A record's items (docs/conventions.md §8)
+        are in ``result.items`` by label or index; a batch may also be a dict of the ``from``
+        spec's items, as :meth:`convert_records` takes (the layout costs one unary call per
+        pair of specs, the first time).
 
         Options: ``source_id`` (an id of the data's source, echoed back); ``timeout``, the
         deadline in seconds of the whole stream (None: no deadline).
@@ -296,11 +390,15 @@ class Client:
           between good samples longer than this is reported in ``StreamResult.gaps`` and never
           resampled across.
 
+        Resampling interpolates a record's items linearly between the same two input samples
+        and converts them with the slerped orientation; ``continuous`` applies to the
+        orientation alone.
+
         Timestamps must increase strictly over the stream: a sample whose timestamp is not after
         the previous good one gets a ``SAMPLE_ERROR_CODE_TIMESTAMP_OUT_OF_ORDER`` error and the
         stream goes on. Every result carries ``summary``, the stream's running totals (samples
-        in and out, errors by code, gimbal-locked outputs, gaps); the last one's is the
-        stream's.
+        in and out, errors by code, gimbal-locked outputs, gaps, covariances "not provided");
+        the last one's is the stream's.
 
         Nothing is lost silently: every result is checked to answer its batch, by sequence
         number, in order, with one row per sample; a stream that ends early or answers out of
@@ -315,6 +413,7 @@ class Client:
 
         def requests() -> Iterator[convert_pb2.ConvertStreamRequest]:
             sequence = 0
+            specs = [from_spec, to_spec]  # in force, for the layout of a dict of items
             try:
                 for item in batches:
                     if isinstance(item, Batch):
@@ -322,7 +421,8 @@ class Client:
                         new_from, new_to = item.from_spec, item.to_spec
                     else:  # a plain array, the common case
                         values, times, new_from, new_to = item, None, None, None
-                    samples, _ = _wire.as_samples(values, f"batch {sequence + 1}")
+                    specs = [new_from or specs[0], new_to or specs[1]]
+                    samples, _ = self._rows(values, specs[0], specs[1], f"batch {sequence + 1}")
                     timestamps = _wire.as_timestamps(times, samples.shape[0])
                     sequence += 1
                     request = convert_pb2.ConvertStreamRequest(sequence=sequence)
@@ -350,6 +450,7 @@ class Client:
         finished = False
         try:
             info = None
+            items: List[RecordItem] = []
             for response, packed in _rpc_errors_raised(call):
                 expected = pending.popleft() if pending else None
                 if expected is None or response.sequence != expected[0]:
@@ -367,6 +468,7 @@ class Client:
                 if response.HasField("conversion"):
                     info = response.conversion
                     conversion = _wire.conversion_info(info)
+                    items = conversion.output_items
                 elif sets_spec or info is None:
                     raise InternalError(
                         grpc.StatusCode.INTERNAL,
@@ -402,6 +504,7 @@ class Client:
                     input_count=n,
                     gaps=_wire.gaps(response),
                     summary=_wire.summary(response),
+                    output_items=items,
                 )
             finished = True
         finally:

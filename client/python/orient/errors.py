@@ -14,11 +14,12 @@ INVALID_ARGUMENT from: spec 'quat:deg': option 'deg' does not apply to quat (it 
 
 from __future__ import annotations
 
-from typing import Dict, List, Sequence, Type
+from typing import TYPE_CHECKING, Dict, List, Optional, Sequence, Type
 
 import grpc
 
-from orient.results import SampleError
+if TYPE_CHECKING:  # results imports this module (through records): no import cycle at runtime
+    from orient.results import RecordResult, SampleError
 
 __all__ = [
     "OrientError",
@@ -55,11 +56,18 @@ class InvalidArgumentError(OrientError, ValueError):
 
 
 class BadSamplesError(InvalidArgumentError):
-    """Raised by :meth:`orient.Client.convert` when the server rejected some samples (NaN, a
-    zero quaternion, a matrix that is not a rotation, …). ``errors`` lists each one with its
-    row index in the input; ``values`` holds the whole result, with NaN rows where rejected."""
+    """Raised by :meth:`orient.Client.convert` and :meth:`orient.Client.convert_records` when
+    the server rejected some samples (NaN, a zero quaternion, a matrix that is not a rotation,
+    a covariance that is not symmetric, …). ``errors`` lists each one with its row index in the
+    input; ``values`` holds the whole result, with NaN rows where rejected; ``result`` is the
+    :class:`orient.RecordResult` (``convert_records`` only, else None)."""
 
-    def __init__(self, errors: Sequence[SampleError], values: "object" = None) -> None:
+    def __init__(
+        self,
+        errors: Sequence[SampleError],
+        values: "object" = None,
+        result: Optional[RecordResult] = None,
+    ) -> None:
         first = errors[0]
         more = f" (and {len(errors) - 1} more)" if len(errors) > 1 else ""
         super().__init__(
@@ -70,6 +78,8 @@ class BadSamplesError(InvalidArgumentError):
         self.errors: List[SampleError] = list(errors)
         #: The converted values, shape (N, m), NaN in the rejected rows.
         self.values = values
+        #: The whole result with its items (from convert_records), or None.
+        self.result = result
 
 
 class NotFoundError(OrientError, LookupError):

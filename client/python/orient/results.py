@@ -1,13 +1,27 @@
-"""The results the orient client returns: plain dataclasses around numpy arrays."""
+"""The results the orient client returns: plain dataclasses around numpy arrays.
+
+A record's items (docs/conventions.md §8) are offered by name or index through ``.items``
+(:class:`orient.Items`), views of ``values`` shaped per item (orient/records.py).
+"""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Dict, List, Optional
+from typing import Dict, List, Mapping, Optional, Union
 
 import numpy as np
 
-__all__ = ["SampleError", "ConversionInfo", "Batch", "Gap", "StreamSummary", "StreamResult"]
+from orient.records import Items, RecordItem, assemble
+
+__all__ = [
+    "SampleError",
+    "ConversionInfo",
+    "Batch",
+    "Gap",
+    "StreamSummary",
+    "StreamResult",
+    "RecordResult",
+]
 
 
 @dataclass(frozen=True)
@@ -26,7 +40,10 @@ class SampleError:
 
 @dataclass(frozen=True)
 class ConversionInfo:
-    """A conversion as the server understood it: canonical specs, widths and value names."""
+    """A conversion as the server understood it: canonical specs, widths, value names, and
+    where each item of a record lies (``input_items`` / ``output_items``: the orientation
+    first if any, then the items; one ``"orientation"`` item from a server that predates
+    records)."""
 
     from_spec: str
     to_spec: str
@@ -34,13 +51,32 @@ class ConversionInfo:
     output_width: int
     input_names: List[str]
     output_names: List[str]
+    input_items: List[RecordItem] = field(default_factory=list)
+    output_items: List[RecordItem] = field(default_factory=list)
+
+    def assemble(self, parts: Mapping[Union[str, int], object]) -> np.ndarray:
+        """Returns the (N, input_width) input rows made of per-item arrays, keyed by the
+        ``from`` spec's labels or indices (see :func:`orient.records.assemble`); one sample's
+        parts give shape (input_width,). Raises InvalidArgumentError for parts that do not
+        fit."""
+        rows, single = assemble(parts, self.input_items, self.input_width)
+        return rows[0] if single else rows
+
+    def split_input(self, values: np.ndarray) -> Items:
+        """Returns the items of input ``values`` of this conversion, by label or index."""
+        return Items(values, self.input_items)
+
+    def split_output(self, values: np.ndarray) -> Items:
+        """Returns the items of output ``values`` of this conversion, by label or index."""
+        return Items(values, self.output_items)
 
 
 @dataclass
 class Batch:
     """One batch for :meth:`orient.Client.stream`, when a plain array is not enough.
 
-    ``values`` has shape (n, k) in the spec's value order; ``timestamps_ns`` is empty or n
+    ``values`` has shape (n, k) in the spec's value order, or is a dict of a record's items
+    keyed by label or index (:meth:`ConversionInfo.assemble`); ``timestamps_ns`` is empty or n
     integers (any epoch), returned untouched; ``from_spec`` / ``to_spec`` change the
     conversion from this batch on.
     """
@@ -74,7 +110,8 @@ class StreamSummary:
     resampling); ``errors``: rejected input samples, and ``errors_by_code`` the same by wire
     code name (e.g. ``{"SAMPLE_ERROR_CODE_TIMESTAMP_OUT_OF_ORDER": 2}``); ``gimbal_locked``:
     outputs flagged locked; ``gaps``: gaps reported; ``skipped_grid_points``: grid points not
-    output.
+    output; ``covariances_not_provided``: good outputs of a record holding a covariance "not
+    provided" (first element −1, passed through unchanged: docs/conventions.md §8).
     """
 
     samples_in: int = 0
@@ -84,6 +121,7 @@ class StreamSummary:
     gimbal_locked: int = 0
     gaps: int = 0
     skipped_grid_points: int = 0
+    covariances_not_provided: int = 0
 
 
 @dataclass
@@ -101,6 +139,10 @@ class StreamResult:
     the batch's n samples, or 0), while ``errors`` (and :attr:`good`) still index the batch's
     ``input_count`` input samples. ``gaps`` lists the gaps that ended in this batch;
     ``summary`` the stream's running totals.
+
+    ``items`` gives a record's output items by label or index (``result.items["gyro"]``:
+    (n, 3)), laid out by ``output_items``, the items of the conversion in force (set on every
+    result, unlike ``conversion``).
     """
 
     sequence: int
@@ -113,6 +155,13 @@ class StreamResult:
     input_count: Optional[int] = None
     gaps: List[Gap] = field(default_factory=list)
     summary: Optional[StreamSummary] = None
+    output_items: List[RecordItem] = field(default_factory=list)
+
+    @property
+    def items(self) -> Items:
+        """The output items, by label or index: views of ``values``, (n, 3) for vec/angvel,
+        (n, 3, 3) for cov, (n, 6, 6) for cov6, (n, width) for the orientation."""
+        return Items(self.values, self.output_items)
 
     @property
     def ok(self) -> bool:
@@ -124,6 +173,40 @@ class StreamResult:
         """A bool mask of the batch's input samples that converted."""
         n = self.values.shape[0] if self.input_count is None else self.input_count
         mask = np.ones(n, dtype=bool)
+        for e in self.errors:
+            mask[e.index] = False
+        return mask
+
+
+@dataclass
+class RecordResult:
+    """The answer of :meth:`orient.Client.convert_records`: N converted records.
+
+    ``values`` has shape (N, m) in the ``to`` spec's value order (or (m,) for a single
+    sample), NaN rows for the samples in ``errors`` (with ``on_error="nan"``);
+    ``conversion`` says how the server read both specs. ``items`` gives the record's items by
+    label or index: ``result.items["gyro"]`` (N, 3), ``result.items["cov1"]`` (N, 3, 3),
+    ``result.items[0]`` the orientation (N, width).
+    """
+
+    values: np.ndarray
+    conversion: ConversionInfo
+    errors: List[SampleError] = field(default_factory=list)
+
+    @property
+    def items(self) -> Items:
+        """The output items, by label or index (views of ``values``)."""
+        return Items(self.values, self.conversion.output_items)
+
+    @property
+    def ok(self) -> bool:
+        """True if every sample converted."""
+        return not self.errors
+
+    @property
+    def good(self) -> np.ndarray:
+        """A bool mask of the samples that converted."""
+        mask = np.ones(self.values.shape[0] if self.values.ndim == 2 else 1, dtype=bool)
         for e in self.errors:
             mask[e.index] = False
         return mask
