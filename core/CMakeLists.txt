@@ -16,6 +16,7 @@ add_library(orient_core
   src/stream.cc
   src/internal/batch.cc
   src/internal/codec.cc
+  src/internal/derive.cc
   src/internal/matrix_avx512.cc
   src/internal/nearest_rotation.cc
   src/internal/record.cc

@@ -87,6 +87,8 @@ ConversionSummary& ConversionSummary::operator+=(const ConversionSummary& o) {
   for (int k = 0; k < kSampleErrorKinds; ++k) errors_by_kind[k] += o.errors_by_kind[k];
   gimbal_locked += o.gimbal_locked;
   covariances_not_provided += o.covariances_not_provided;
+  derived_one_sided += o.derived_one_sided;
+  derived_unavailable += o.derived_unavailable;
   gaps += o.gaps;
   skipped_grid_points += o.skipped_grid_points;
   return *this;
@@ -135,6 +137,22 @@ const std::vector<std::string>& Converter::output_value_names() const {
 }
 bool Converter::has_gimbal_flags() const { return impl_->gimbal_flags; }
 bool Converter::is_record() const { return impl_->record.has_value(); }
+bool Converter::has_derived() const { return impl_->record && !impl_->record->derived.empty(); }
+
+void Converter::WriteDerivedChecked(const double* omega, const double* q, double* out) const {
+  const internal::RecordPlan& p = *impl_->record;
+  double r[9];
+  internal::QuatToMatrix({q[0], q[1], q[2], q[3]}, r);
+  internal::WriteDerived(p, omega, r, out + p.out_orientation);
+}
+
+absl::Status Converter::RefuseDerived() const {
+  if (!has_derived()) return absl::OkStatus();
+  return absl::InvalidArgumentError(absl::StrCat(
+      "to spec '", impl_->to_text,
+      "' derives an item from a stream's successive orientations and timestamps, which a "
+      "batch alone does not have: convert it in a stream"));
+}
 int Converter::input_item_width() const {
   return impl_->in_width - OrientationValueCount(impl_->from);
 }
@@ -243,10 +261,9 @@ void Converter::ConvertRecordChecked(const double* in, size_t n, double* out,
   });
 }
 
-void Converter::FromRecordsChecked(const double* q, const double* items, size_t n, double* out,
-                                   SampleStatus* status) const {
+void Converter::FromRecordsChecked(const double* q, const double* items, size_t stride, size_t n,
+                                   double* out, SampleStatus* status) const {
   const internal::RecordPlan& p = *impl_->record;
-  const size_t stride = p.in_width - p.in_orientation;
   internal::QuatTile tile;
   for (size_t start = 0; start < n; start += internal::kTile) {
     const int m = static_cast<int>(std::min<size_t>(internal::kTile, n - start));
@@ -322,6 +339,7 @@ void Converter::FromQuaternionsChecked(const double* q, size_t n, double* out,
 absl::Status Converter::Convert(absl::Span<const double> values,
                                 absl::Span<const int64_t> timestamps_ns, OutputSink* sink,
                                 BatchReport* report) const {
+  ORIENT_RETURN_IF_ERROR(RefuseDerived());
   ORIENT_ASSIGN_OR_RETURN(const size_t n, CheckBatch(values.size(), timestamps_ns.size()));
   const bool flags = impl_->gimbal_flags;
   const OutputSink::Buffers out = sink->Reserve(n, impl_->out_width, flags, !timestamps_ns.empty());
@@ -347,6 +365,7 @@ absl::Status Converter::Convert(absl::Span<const double> values,
 
 absl::Status Converter::ConvertBatch(absl::Span<const double> in, absl::Span<double> out,
                                      absl::Span<SampleStatus> status) const {
+  ORIENT_RETURN_IF_ERROR(RefuseDerived());
   ORIENT_ASSIGN_OR_RETURN(const size_t n, CheckBatch(in.size(), 0));
   if (out.size() != n * impl_->out_width || status.size() != n) {
     return absl::InvalidArgumentError(absl::StrFormat(
@@ -387,6 +406,7 @@ absl::Status Converter::FromQuaternions(absl::Span<const double> q, absl::Span<d
 }
 
 absl::StatusOr<Converter::Sample> Converter::ConvertOne(absl::Span<const double> in) const {
+  ORIENT_RETURN_IF_ERROR(RefuseDerived());
   if (in.size() != static_cast<size_t>(impl_->in_width)) {
     return absl::InvalidArgumentError(absl::StrFormat("expected %d values (%s), got %d",
                                                       impl_->in_width, impl_->context, in.size()));

@@ -100,17 +100,18 @@ static_assert(RowsInEnumOrder(), "catalogue rows must follow their enums");
 
 // docs/conventions.md §8, one row per item kind, in the order of the enum.
 constexpr ItemKindInfo kItemKinds[] = {
-    {ItemKind::kVector, "vec", 3, false, false, false, "vec",
+    {ItemKind::kVector, "vec", 3, false, false, false, false, "vec",
      "A polar 3-vector x y z (position, velocity, acceleration, specific force, magnetic "
      "field) in the body or world axes: it changes by the axis change C, its unit untouched."},
-    {ItemKind::kAngularVelocity, "angvel", 3, true, true, false, "angvel",
+    {ItemKind::kAngularVelocity, "angvel", 3, true, true, false, true, "angvel",
      "An angular velocity x y z in rad/s (rad, the default) or deg/s (deg), in the body or "
-     "world axes: axial, it changes by det(C)*C, so a left-handed frame flips its sign."},
-    {ItemKind::kCovariance, "cov", 9, false, false, true, "cov",
+     "world axes: axial, it changes by det(C)*C, so a left-handed frame flips its sign. In a "
+     "to spec of a stream, angvel:AXES:derived is computed from the stream's orientations."},
+    {ItemKind::kCovariance, "cov", 9, false, false, true, false, "cov",
      "The 3x3 covariance of the vec or angvel just before it (same axes word), 9 values "
      "row-major: C*S*C^T, R*S*R^T when re-expressed, scaled by the square of that item's unit "
      "change. First element -1 (not provided) passes unchanged."},
-    {ItemKind::kCovariance6, "cov6", 36, true, false, false, "cov6_",
+    {ItemKind::kCovariance6, "cov6", 36, true, false, false, false, "cov6_",
      "A 6x6 covariance in ROS's order x y z rx ry rz, 36 values row-major (PoseWithCovariance, "
      "TwistWithCovariance): translations change like a vec, rotations (rad) like an angvel. "
      "First element -1 (not provided) passes unchanged."},

@@ -145,7 +145,7 @@ TEST(Continuity, UnwrapsAcrossBatchesAndResetsOnSpecChange) {
   ASSERT_THAT(s.Process({179.0, 0, 0}, {}, &out), IsOk());
   ASSERT_THAT(s.Process({-179.0, 0, 0}, {}, &out), IsOk());
   EXPECT_NEAR(out.values[0], 181.0, 1e-9);
-  s.SetConverter(*Converter::Create("ypr:deg", "ypr:deg"));
+  ASSERT_TRUE(s.SetConverter(*Converter::Create("ypr:deg", "ypr:deg")).ok());
   ASSERT_THAT(s.Process({-178.0, 0, 0}, {}, &out), IsOk());
   EXPECT_NEAR(out.values[0], -178.0, 1e-9);  // afresh: canonical again
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "absl/strings/str_cat.h"
@@ -195,9 +196,19 @@ absl::StatusOr<RecordPlan> MakeRecordPlan(const Spec& from, const Spec& to,
                              " has one, ", from.has_orientation ? "to" : "from", " has none",
                              kSame));
   }
-  if (from.items.size() != to.items.size()) {
-    return fail(absl::StrCat("list ", from.items.size(), " and ", to.items.size(),
-                             " items after the orientation", kSame));
+  for (const ItemSpec& item : from.items) {
+    if (item.derived) {
+      return fail(absl::StrCat("derive ", ItemKindName(item.kind), ":", ItemAxesWord(item.axes),
+                               ":derived on the input side: a derived item is an output, computed "
+                               "by a stream; it goes in to alone"));
+    }
+  }
+  size_t converted = to.items.size();
+  while (converted > 0 && to.items[converted - 1].derived) --converted;
+  if (from.items.size() != converted) {
+    return fail(
+        absl::StrCat("list ", from.items.size(), " and ", converted, " items after the orientation",
+                     converted != to.items.size() ? " (not counting derived items)" : "", kSame));
   }
   const std::vector<RecordItem> in_items = RecordItems(from), out_items = RecordItems(to);
   const size_t first = from.has_orientation ? 1 : 0;
@@ -228,6 +239,13 @@ absl::StatusOr<RecordPlan> MakeRecordPlan(const Spec& from, const Spec& to,
     p.needs_rotation = p.needs_rotation || it.reexpress != Reexpress::kNone;
     p.items.push_back(it);
   }
+  for (size_t i = converted; i < to.items.size(); ++i) {
+    DerivedPlan d;
+    d.out_offset = out_items[first + i].offset - p.out_orientation;
+    d.axes = to.items[i].axes;
+    d.scale = UnitFactor(AngleUnit::kRadians, to.items[i].unit);
+    p.derived.push_back(d);
+  }
   return p;
 }
 
@@ -247,8 +265,24 @@ bool CheckItems(const RecordPlan& p, const double* items, SampleStatus* st) {
   return true;
 }
 
+void WriteDerived(const RecordPlan& p, const double* omega, const double* r, double* out) {
+  for (const DerivedPlan& d : p.derived) {
+    double* b = out + d.out_offset;
+    for (int k = 0; k < 3; ++k) {
+      // World rates: R·ω_body, R the sample's rotation in to's frame.
+      const double v = d.axes == ItemAxes::kWorld
+                           ? r[3 * k] * omega[0] + r[3 * k + 1] * omega[1] + r[3 * k + 2] * omega[2]
+                           : omega[k];
+      b[k] = v * d.scale;
+    }
+  }
+}
+
 void ConvertItems(const RecordPlan& p, const double* in, const double* r, double* out,
                   SampleStatus* st) {
+  for (const DerivedPlan& d : p.derived) {
+    std::fill(out + d.out_offset, out + d.out_offset + 3, std::numeric_limits<double>::quiet_NaN());
+  }
   for (const ItemPlan& it : p.items) {
     const double* a = in + it.in_offset;
     double* b = out + it.out_offset;

@@ -33,6 +33,14 @@ struct ItemPlan {
   bool copy = false;  // identity map, scale 1, not re-expressed
 };
 
+// A derived item of `to` (docs/conventions.md §9): the stream computes the body rate in `to`'s
+// body axes, rad/s, and writes it here, re-expressed and scaled.
+struct DerivedPlan {
+  int out_offset = 0;  // within the items of an output record
+  ItemAxes axes = ItemAxes::kBody;
+  double scale = 1;  // rad/s to its unit
+};
+
 struct RecordPlan {
   bool has_orientation = true;
   int in_orientation = 0;  // the orientation's values in and out (0 without one)
@@ -40,7 +48,8 @@ struct RecordPlan {
   int in_width = 0;  // whole records
   int out_width = 0;
   std::vector<ItemPlan> items;
-  bool needs_rotation = false;  // some item is re-expressed
+  std::vector<DerivedPlan> derived;  // to's derived items, after the others
+  bool needs_rotation = false;       // some item is re-expressed
 };
 
 // True if a spec needs the record path: it has items, or no orientation.
@@ -58,10 +67,15 @@ absl::StatusOr<RecordPlan> MakeRecordPlan(const Spec& from, const Spec& to,
 bool CheckItems(const RecordPlan& p, const double* items, SampleStatus* st);
 
 // Writes one good sample's items from `in` to `out` (each its record's values after the
-// orientation). `r`: R row-major when p.needs_rotation, else unused. Covariances come out
-// exactly symmetric; one whose first element is −1 is copied and flagged in st->flags.
+// orientation); derived items get NaN, for the stream to fill (WriteDerived). `r`: R row-major when
+// p.needs_rotation, else unused. Covariances come out exactly symmetric; one whose first element is
+// −1 is copied and flagged in st->flags.
 void ConvertItems(const RecordPlan& p, const double* in, const double* r, double* out,
                   SampleStatus* st);
+
+// Writes the derived items of one output record (`out`: its values after the orientation) from
+// the body rate `omega` (to's body axes, rad/s; NaN where not computable) and R.
+void WriteDerived(const RecordPlan& p, const double* omega, const double* r, double* out);
 
 // The smallest eigenvalue of a symmetric n×n matrix (n ≤ 6, row-major; its upper triangle is
 // read), by cyclic Jacobi: for messages and tests.

@@ -55,6 +55,10 @@ class Converter {
   // True if the specs are records with items (or without an orientation): each sample's items
   // change frame with it (docs/conventions.md §8).
   bool is_record() const;
+  // True if `to` holds a derived item (docs/conventions.md §9): only a StreamConverter can
+  // compute it; Convert, ConvertBatch and ConvertOne refuse such a converter
+  // (kInvalidArgument).
+  bool has_derived() const;
   // Values per input sample after its orientation (0 for an orientation alone).
   int input_item_width() const;
   // Values of the orientation in an output sample (0 for a record without one).
@@ -124,9 +128,13 @@ class Converter {
                         double* out, SampleStatus* st) const;
   void ConvertRecordChecked(const double* in, size_t n, double* out, SampleStatus* status) const;
   // FromQuaternions for records: `items` holds each sample's input values after its
-  // orientation (input_item_width() apart).
-  void FromRecordsChecked(const double* q, const double* items, size_t n, double* out,
-                          SampleStatus* status) const;
+  // orientation (input_item_width() of them, `stride` apart).
+  void FromRecordsChecked(const double* q, const double* items, size_t stride, size_t n,
+                          double* out, SampleStatus* status) const;
+  absl::Status RefuseDerived() const;
+  // Writes the derived items of one output record `out` from the body rate `omega` (to's body
+  // axes, rad/s) and the sample's quaternion q (w x y z, to's frame, active).
+  void WriteDerivedChecked(const double* omega, const double* q, double* out) const;
 
   std::shared_ptr<const Impl> impl_;
 };

@@ -57,6 +57,14 @@ static_assert(static_cast<int>(SampleError::kCovarianceNotPositiveSemidefinite) 
 // A stable snake_case name for logs and metrics ("non_finite", …).
 absl::string_view SampleErrorName(SampleError e);
 
+// How a derived item (§9) of one output was computed.
+enum class DerivedStatus : uint8_t {
+  kNone = 0,     // the output has no derived item
+  kCentred,      // from both neighbours: the estimate of §9
+  kOneSided,     // the stream's last sample, from its predecessors alone
+  kUnavailable,  // not computable (first sample, either side of a gap or a bad sample): NaN
+};
+
 // What happened to one sample. Trivially copyable, 16 bytes (a batch writes one per sample),
 // no allocation.
 struct SampleStatus {
@@ -87,6 +95,8 @@ struct ConversionSummary {
   int64_t errors_by_kind[kSampleErrorKinds] = {};  // indexed by SampleError; [0] stays 0
   int64_t gimbal_locked = 0;                       // good outputs flagged locked
   int64_t covariances_not_provided = 0;            // good outputs with a −1 covariance (§8)
+  int64_t derived_one_sided = 0;    // good outputs whose derived items are one-sided (§9)
+  int64_t derived_unavailable = 0;  // good outputs whose derived items could not be computed
   int64_t gaps = 0;
   int64_t skipped_grid_points = 0;
 
@@ -122,6 +132,12 @@ class OutputSink {
   // `width` values, with a gimbal flag each if `gimbal_flags` and a timestamp each if
   // `timestamps`. The converter then writes every element of what it asked for.
   virtual Buffers Reserve(size_t outputs, int width, bool gimbal_flags, bool timestamps) = 0;
+  // Called after Reserve when the outputs have derived items (§9): room for one status per
+  // output, every element written. A sink that does not keep them returns an empty span.
+  virtual absl::Span<DerivedStatus> ReserveDerived(size_t outputs) {
+    (void)outputs;
+    return {};
+  }
 };
 
 }  // namespace orient

@@ -7,6 +7,7 @@
 //
 // A spec is a record: at most one orientation item, first, REPR[:OPTION]..., then items
 // (§8) `vec:AXES`, `angvel:AXES[:rad|deg]`, `cov:AXES`, `cov6:AXES` with AXES = body | world,
+// and last, in a stream's `to` only, derived items `angvel:AXES:derived` (§9),
 // each optionally named `NAME=ITEM` (letters, digits, _); the frame is written once, at the
 // end, for the whole record. An unnamed item is called by its kind and its count among
 // items of that kind (vec1, vec2, angvel1, cov1, cov6_1), an unnamed orientation
@@ -49,9 +50,12 @@ struct ItemSpec {
   ItemAxes axes = ItemAxes::kBody;
   AngleUnit unit = AngleUnit::kRadians;  // angvel only: rad/s or deg/s
   std::string name;                      // empty: called by kind and count (vec1)
+  // `to` only: computed by a stream from its orientations and timestamps (§9), not converted.
+  bool derived = false;
 
   friend bool operator==(const ItemSpec& a, const ItemSpec& b) {
-    return a.kind == b.kind && a.axes == b.axes && a.unit == b.unit && a.name == b.name;
+    return a.kind == b.kind && a.axes == b.axes && a.unit == b.unit && a.name == b.name &&
+           a.derived == b.derived;
   }
 };
 
@@ -79,6 +83,7 @@ struct ItemFields {
   std::optional<ItemAxes> axes;  // required
   std::optional<AngleUnit> unit;
   std::string name;
+  bool derived = false;
 };
 
 enum class EulerKind : uint8_t { kIntrinsic, kExtrinsic };

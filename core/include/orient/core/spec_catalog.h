@@ -129,6 +129,7 @@ struct ItemKindInfo {
   bool axial;               // its components map by det(C)·C (angvel, and cov6's rotations)
   bool takes_unit;          // the unit options rad (default) and deg, per second
   bool follows_vector;      // it is the covariance of the item just before it (cov)
+  bool derivable;           // a `to` spec may derive it from the stream (angvel:AXES:derived)
   const char* label;        // an unnamed item is LABEL + its count among its kind: "vec1"
   const char* description;  // one or two sentences
 };
@@ -152,6 +153,9 @@ std::vector<std::string> ItemComponentNames(ItemKind k);
 absl::Span<const ItemAxesInfo> ItemAxesCatalog();
 std::optional<ItemAxes> ItemAxesFromWord(absl::string_view word);
 absl::string_view ItemAxesWord(ItemAxes a);
+// The word that makes an item derived: computed by a stream from its own orientations and
+// timestamps, the one item `to` may hold that `from` lacks (docs/conventions.md §9).
+inline constexpr char kDerivedWord[] = "derived";
 // The most items a record may hold after its orientation.
 inline constexpr int kMaxRecordItems = 16;
 

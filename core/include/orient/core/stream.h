@@ -20,6 +20,13 @@
 //    points. A grid point is emitted as soon as the input sample after it arrives, so nothing is
 //    ever held back.
 //  - Continuity (continuity.h) applies to the outputs, after resampling.
+//  - Resampling by `mean` (docs/conventions.md §9) instead gives each grid point t_k the
+//    chordal mean of the input samples in [t_k − P/2, t_k + P/2), P = 1/F; a window is output
+//    when a sample beyond it arrives, and the last one when the stream ends (Finish).
+//  - A derived item (angvel:AXES:derived, §9) is computed for each sample from its neighbours,
+//    so each sample is output when its successor arrives (one behind), and the last one by
+//    Finish, with a one-sided estimate. With resampling, rates are computed at the input
+//    samples and then interpolated onto the grid like any item.
 #ifndef ORIENT_CORE_STREAM_H_
 #define ORIENT_CORE_STREAM_H_
 
@@ -37,14 +44,20 @@ namespace orient {
 
 inline constexpr int64_t kMaxGridPointsPerInterval = 1 << 20;
 
+enum class ResampleMethod : uint8_t {
+  kSlerp,  // each grid point interpolated between the two samples that bracket it
+  kMean,   // each grid point the mean of the samples in its window (§9)
+};
+
 struct StreamOptions {
   bool continuous = false;  // continuity.h
   double resample_hz = 0;   // > 0: resample onto the grid; needs timestamps
   int64_t max_gap_ns = 0;   // > 0: report larger gaps, and never resample across them
+  ResampleMethod resample_method = ResampleMethod::kSlerp;
 };
 
 // Errors (kInvalidArgument), each naming its field: a negative, NaN or too high (> 1e9 Hz)
-// resample_hz, a negative max_gap_ns.
+// resample_hz, a negative max_gap_ns, resample_method mean without resample_hz.
 absl::Status ValidateStreamOptions(const StreamOptions& options);
 
 // The running totals of a stream.
@@ -58,6 +71,7 @@ struct StreamOutput {
   std::vector<double> values;
   std::vector<int64_t> timestamps_ns;      // one per output (empty without input timestamps)
   std::vector<uint8_t> gimbal_lock;        // one per output: 1 if locked
+  std::vector<DerivedStatus> derived;      // one per output with derived items, else empty
   std::vector<SampleStatus> input_status;  // one per input sample
   std::vector<Gap> gaps;                   // gaps that ended in this batch
   int output_count = 0;
@@ -72,8 +86,9 @@ class StreamConverter {
 
   // Changes the conversion from the next sample on. Continuity and the interpolation anchor
   // start afresh (the old outputs mean something else); timestamp order and the grid
-  // position carry on, so no grid time is output twice.
-  void SetConverter(Converter converter);
+  // position carry on, so no grid time is output twice. Errors (kInvalidArgument), with no
+  // change: an output is pending under the current conversion (has_pending()).
+  absl::Status SetConverter(Converter converter);
 
   // Converts one batch: `values` holds N samples of the input width; `timestamps_ns` is empty
   // or holds N. The outputs go into `sink`: one per input sample, or with resampling one per
@@ -89,6 +104,14 @@ class StreamConverter {
   absl::Status Process(absl::Span<const double> values, absl::Span<const int64_t> timestamps_ns,
                        StreamOutput* out);
 
+  // Ends the stream: outputs what it still holds — a derived stream's last sample (one-sided),
+  // a mean stream's last window — into `sink` (possibly nothing), with `report` as Process
+  // gives it (no input samples). Process may not be called after it.
+  void Finish(OutputSink* sink, BatchReport* report);
+  void Finish(StreamOutput* out);
+  // True if an output waits for a later sample or for Finish.
+  bool has_pending() const;
+
   const Converter& converter() const { return converter_; }
   const StreamOptions& options() const { return options_; }
   const StreamSummary& summary() const { return summary_; }
@@ -97,11 +120,37 @@ class StreamConverter {
   StreamConverter(Converter converter, StreamOptions options);
   int64_t GridTime(int64_t k) const;
   int64_t FirstGridIndexAtOrAfter(int64_t t) const;
-  // The two paths of Process, for a batch of n samples whose shape is checked.
+  // The two paths of Process, for a batch of n samples whose shape is checked: in place (one
+  // output per input, converted straight into the sink), or staged — samples decoded, their
+  // times checked, rates derived, then output one by one or resampled.
   void ConvertInPlace(absl::Span<const double> values, absl::Span<const int64_t> timestamps_ns,
                       size_t n, OutputSink* sink, BatchReport* report);
-  void Resample(absl::Span<const double> values, absl::Span<const int64_t> timestamps_ns, size_t n,
-                OutputSink* sink, BatchReport* report);
+  void ProcessStaged(absl::Span<const double> values, absl::Span<const int64_t> timestamps_ns,
+                     size_t n, OutputSink* sink, BatchReport* report);
+  bool staged() const;
+  // Derivation: takes the next input sample (good or not) and stages the one it completes.
+  struct Held {
+    int64_t t = 0;
+    double q[4] = {1, 0, 0, 0};
+    std::vector<double> items;
+  };
+  void Derive(int64_t t, const double* q, const double* items, const SampleStatus& st,
+              BatchReport* report);
+  void StageHeld(const Held& h, const double* omega, DerivedStatus d);
+  void StageSample(int64_t t, const double* q, const double* items, const double* omega,
+                   DerivedStatus d, const SampleStatus& st);
+  void FlushDerivation(bool end);
+  // Output of the staged samples: one by one, or onto the grid by slerp or by mean.
+  void EmitStaged(bool end, OutputSink* sink, BatchReport* report);
+  void Slerp(size_t j, BatchReport* report);
+  void Mean(size_t j, BatchReport* report);
+  void CloseWindow();
+  int64_t WindowStart(int64_t k) const;
+  int64_t WindowOf(int64_t t) const;
+  void PushGrid(int64_t t, const double* q, const double* items, DerivedStatus d);
+  void WriteOutputs(size_t n, const int64_t* times, const double* q, const double* items,
+                    const DerivedStatus* derived, SampleStatus* status, OutputSink* sink,
+                    BatchReport* report);
   // Counts one output in `counts` and, if its status is ok, its gimbal lock, and with
   // continuous unwraps it against the previous one (in place).
   void FinishOutput(double* value, const SampleStatus& status, ConversionSummary* counts);
@@ -110,19 +159,49 @@ class StreamConverter {
   StreamOptions options_;
   Continuity continuity_;
   StreamSummary summary_;
+  size_t item_width_ = 0;  // a staged sample's items: the input's, then a derived body rate
+  // The input's covariances (offset among its items, value count): a "not provided" one
+  // (first element −1, §8) is never blended with a real one.
+  std::vector<std::pair<size_t, size_t>> covariances_;
+  void KeepNotProvided(const double* a, const double* b, double* out) const;
   // Scratch, reused across calls.
   std::vector<double> quats_;
   std::vector<double> grid_q_;
-  std::vector<double> grid_items_;  // records: the grid points' interpolated input items
+  std::vector<double> grid_items_;  // the grid points' interpolated items
   std::vector<SampleStatus> grid_status_;
   std::vector<int64_t> grid_times_;
+  std::vector<DerivedStatus> grid_derived_;
+  std::vector<double> lerped_;
+  // Staged samples of one call: decoded, times checked, rates derived.
+  std::vector<int64_t> st_times_;
+  std::vector<double> st_q_;
+  std::vector<double> st_items_;
+  std::vector<DerivedStatus> st_derived_;
+  std::vector<SampleStatus> st_status_;
+  // Derivation: the good samples of the current run (no gap or bad sample between them),
+  // oldest first; the newest waits for its successor.
+  Held run_[3];
+  int run_count_ = 0;
+  bool has_last_staged_ = false;
+  int64_t last_staged_ns_ = 0;
+  // Mean resampling: the open window's sums.
+  bool has_window_ = false;
+  int64_t window_k_ = 0;
+  double window_m_[16] = {};
+  std::vector<double> window_items_;
+  double window_rate_[3] = {};
+  int64_t window_count_ = 0, window_rates_ = 0;
+  std::vector<int64_t> window_covariances_;  // per covariance: the samples that provided it
+  DerivedStatus window_derived_ = DerivedStatus::kNone;
+  bool finished_ = false;
   // Timestamps and resampling.
   bool has_last_time_ = false;
   int64_t last_time_ns_ = 0;
   bool has_anchor_ = false;  // the last good sample, for interpolation
   int64_t anchor_ns_ = 0;
   double anchor_q_[4] = {1, 0, 0, 0};
-  std::vector<double> anchor_items_;  // records: its input items
+  std::vector<double> anchor_items_;  // its items
+  DerivedStatus anchor_derived_ = DerivedStatus::kNone;
   bool has_next_k_ = false;
   int64_t next_k_ = 0;  // the next grid index to output
 };
