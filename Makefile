@@ -34,6 +34,7 @@ bench: build
 	$(BUILD_DIR)/bin/orient_core_bench --benchmark_min_time=0.3 --benchmark_repetitions=3 \
 	  --benchmark_report_aggregates_only=true
 	$(BUILD_DIR)/bin/orient_load --seconds=1 --rounds=7
+	$(BUILD_DIR)/bin/orient_load --record=imu --modes=stream,unary --seconds=1 --rounds=5
 	ORIENT_PYTHON_DIR=$(BUILD_DIR)/python /usr/bin/python3 bench/h2load_unary.py \
 	  --orientd=$(BUILD_DIR)/bin/orientd --echo=$(BUILD_DIR)/bin/orient_echo --rounds=5
 	/usr/bin/python3 bench/scipy_compare.py --bench=$(BUILD_DIR)/bin/orient_core_bench

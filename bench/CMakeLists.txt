@@ -23,7 +23,8 @@ if(BUILD_TESTING)
                    --min_time=0.001 --json)
 endif()
 
-# The service benchmark: orient_load drives orientd and the echo baseline orient_echo.
+# The service benchmark: orient_load drives orientd and the echo baselines (orient_echo with
+# orientd's read-ahead and with a wider one).
 if(TARGET orientd)
   add_executable(orient_echo echo_server.cc)
   # orient/server/malloc_tuning.h (header only)
@@ -60,6 +61,9 @@ if(TARGET orientd)
     # Not a timing check: proves the load tool and the echo baseline still run end to end.
     add_test(NAME orient_load_runs
              COMMAND orient_load --seconds=0.05 --batch=16 --streams=2 --json)
+    # The same with the 10-value IMU record (docs/conventions.md §8) against the echo.
+    add_test(NAME orient_load_imu_runs
+             COMMAND orient_load --seconds=0.05 --batch=16 --streams=2 --record=imu --json)
     # The Python client against raw grpcio (bench/python_stream.py), briefly: that it runs.
     add_test(NAME bench.python_stream_runs
              COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_stream.py

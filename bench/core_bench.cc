@@ -3,10 +3,20 @@
 // vectorised formula (BM_Plain_*), over the same 4,096 random samples per iteration
 // (ORIENT_BENCH_BATCH=N in the environment for another size: bench/scipy_compare.py takes
 // 1,000,000). Results are items (samples) per second; docs/performance.md holds the tables.
+//
+// Records (docs/conventions.md §8): an IMU record ned → ros beside the orientation alone and
+// its plain loop (and with its two covariances, as sensor_msgs/Imu carries them), a vector
+// re-expressed body → world, and a vector alone through a frame change and through the identity
+// beside a memcpy of the same bytes. Before any timing, main checks that each plain kernel computes
+// what Orient does (so a wrong baseline fails `make test`).
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <random>
 #include <string>
 #include <vector>
@@ -49,17 +59,92 @@ std::vector<double> Inputs(const std::string& spec) {
   return out;
 }
 
-void RunOrient(benchmark::State& state, const std::string& from, const std::string& to) {
+// kBatch records: a random rotation (unless `with_quat` is false), then `extra` normal values
+// (the records' vectors and angular velocities).
+std::vector<double> RecordInputs(bool with_quat, int extra) {
+  const std::vector<double> q = RandomQuaternions(kBatch);
+  std::mt19937_64 rng(43);
+  std::normal_distribution<double> g;
+  const int width = (with_quat ? 4 : 0) + extra;
+  std::vector<double> in(static_cast<size_t>(width) * kBatch);
+  for (int i = 0; i < kBatch; ++i) {
+    double* r = &in[static_cast<size_t>(width) * i];
+    if (with_quat) std::copy(&q[4 * i], &q[4 * i] + 4, r);
+    for (int k = with_quat ? 4 : 0; k < width; ++k) r[k] = g(rng);
+  }
+  return in;
+}
+
+// The record specs measured, with their inputs.
+const char kImuNed[] = "quat+angvel:body+vec:body@ned";
+const char kImuRos[] = "quat+angvel:body+vec:body@ros";
+std::vector<double> ImuInputs() { return RecordInputs(true, 6); }
+std::vector<double> QuatVecInputs() { return RecordInputs(true, 3); }
+std::vector<double> VecInputs() { return RecordInputs(false, 3); }
+
+// sensor_msgs/Imu in full: each 3-vector followed by its covariance.
+const char kImuCovNed[] = "quat+angvel:body+cov:body+vec:body+cov:body@ned";
+const char kImuCovRos[] = "quat+angvel:body+cov:body+vec:body+cov:body@ros";
+
+// kBatch such records (28 values), each covariance L·Lᵀ for a random L (positive definite).
+std::vector<double> ImuCovInputs() {
+  const std::vector<double> q = RandomQuaternions(kBatch);
+  std::mt19937_64 rng(44);
+  std::normal_distribution<double> g;
+  std::vector<double> in(28 * static_cast<size_t>(kBatch));
+  for (int i = 0; i < kBatch; ++i) {
+    double* r = &in[28 * static_cast<size_t>(i)];
+    std::copy(&q[4 * i], &q[4 * i] + 4, r);
+    for (int at : {4, 16}) {
+      for (int k = 0; k < 3; ++k) r[at + k] = g(rng);
+      double l[9];
+      for (double& v : l) v = g(rng);
+      for (int a = 0; a < 3; ++a) {
+        for (int b = 0; b < 3; ++b) {
+          r[at + 3 + 3 * a + b] =
+              l[3 * a] * l[3 * b] + l[3 * a + 1] * l[3 * b + 1] + l[3 * a + 2] * l[3 * b + 2];
+        }
+      }
+    }
+  }
+  return in;
+}
+
+void RunOrientOn(benchmark::State& state, const std::string& from, const std::string& to,
+                 const std::vector<double>& in) {
   const orient::Converter c = *orient::Converter::Create(from, to);
-  const std::vector<double> in = Inputs(from);
   std::vector<double> out(kBatch * c.output_width());
   std::vector<orient::SampleStatus> st(kBatch);
+  // Good samples only: a rejected one would time the error path instead.
+  (void)c.ConvertBatch(in, absl::MakeSpan(out), absl::MakeSpan(st));
+  for (const orient::SampleStatus& s : st) {
+    if (!s.ok()) {
+      state.SkipWithError("an input sample was rejected");
+      return;
+    }
+  }
   for (auto _ : state) {
     benchmark::DoNotOptimize(c.ConvertBatch(in, absl::MakeSpan(out), absl::MakeSpan(st)));
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(state.iterations() * kBatch);
   state.SetLabel(orient::internal::KernelIsa());
+}
+
+void RunOrient(benchmark::State& state, const std::string& from, const std::string& to) {
+  RunOrientOn(state, from, to, Inputs(from));
+}
+
+// A plain kernel `f` over `in`, `out_width` values a sample out.
+template <typename Kernel>
+void RunPlain(benchmark::State& state, Kernel f, const std::vector<double>& in, int out_width) {
+  std::vector<double> out(static_cast<size_t>(out_width) * kBatch);
+  for (auto _ : state) {
+    f(in.data(), kBatch, out.data());
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * kBatch);
 }
 
 // Eigen's quaternions: the constructor takes w first; storage is x y z w.
@@ -196,6 +281,68 @@ void BM_Plain_EulerZYXToQuat(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * kBatch);
 }
 
+// Records. The orientation-only row beside them is BM_Orient_FrameNedToRos.
+void BM_Orient_ImuNedToRos(benchmark::State& s) { RunOrientOn(s, kImuNed, kImuRos, ImuInputs()); }
+void BM_Orient_ImuCovNedToRos(benchmark::State& s) {
+  RunOrientOn(s, kImuCovNed, kImuCovRos, ImuCovInputs());
+}
+void BM_Plain_ImuNedToRos(benchmark::State& s) {
+  RunPlain(s, orient::bench::PlainImuNedToRos, ImuInputs(), 10);
+}
+void BM_Plain_FrameNedToRos(benchmark::State& s) {
+  RunPlain(s, orient::bench::PlainQuatNedToRos, Inputs("quat@ned"), 4);
+}
+void BM_Orient_VecBodyToWorld(benchmark::State& s) {
+  RunOrientOn(s, "quat+vec:body", "quat+vec:world", QuatVecInputs());
+}
+void BM_Plain_VecBodyToWorld(benchmark::State& s) {
+  RunPlain(s, orient::bench::PlainVecBodyToWorld, QuatVecInputs(), 7);
+}
+// A vector alone: a signed permutation (ned → ros), the identity, and a memcpy of its bytes.
+void BM_Orient_VecNedToRos(benchmark::State& s) {
+  RunOrientOn(s, "vec:body@ned", "vec:body@ros", VecInputs());
+}
+void BM_Orient_VecIdentity(benchmark::State& s) {
+  RunOrientOn(s, "vec:body@ned", "vec:body@ned", VecInputs());
+}
+void BM_Memcpy_Vec(benchmark::State& s) {
+  RunPlain(
+      s, [](const double* in, int n, double* out) { std::memcpy(out, in, sizeof(double) * 3 * n); },
+      VecInputs(), 3);
+}
+
+// The largest difference between Orient's output and a plain kernel's on the same records.
+template <typename Kernel>
+double PlainError(const char* from, const char* to, const std::vector<double>& in, Kernel f) {
+  const orient::Converter c = *orient::Converter::Create(from, to);
+  const int n = std::min<int>(4096, static_cast<int>(in.size() / c.input_width()));
+  std::vector<double> want(static_cast<size_t>(n) * c.output_width()), got(want.size());
+  std::vector<orient::SampleStatus> st(n);
+  const absl::Span<const double> first(in.data(), static_cast<size_t>(n) * c.input_width());
+  if (!c.ConvertBatch(first, absl::MakeSpan(want), absl::MakeSpan(st)).ok()) return 1e300;
+  f(in.data(), n, got.data());
+  double worst = 0;
+  for (size_t k = 0; k < want.size(); ++k) worst = std::max(worst, std::fabs(want[k] - got[k]));
+  return worst;
+}
+
+// Each record baseline computes what Orient does, to rounding (unit inputs, so 1e-12).
+bool PlainKernelsAgree() {
+  const double errors[] = {
+      PlainError("quat@ned", "quat@ros", Inputs("quat@ned"), orient::bench::PlainQuatNedToRos),
+      PlainError(kImuNed, kImuRos, ImuInputs(), orient::bench::PlainImuNedToRos),
+      PlainError("quat+vec:body", "quat+vec:world", QuatVecInputs(),
+                 orient::bench::PlainVecBodyToWorld)};
+  bool ok = true;
+  for (double e : errors) {
+    if (!(e < 1e-12)) {
+      std::fprintf(stderr, "orient_core_bench: a plain kernel differs from Orient by %g\n", e);
+      ok = false;
+    }
+  }
+  return ok;
+}
+
 BENCHMARK(BM_Orient_QuatToEulerZYX);
 BENCHMARK(BM_Eigen_QuatToEulerZYX);
 BENCHMARK(BM_Plain_QuatToEulerZYX);
@@ -210,8 +357,24 @@ BENCHMARK(BM_Orient_MatrixToQuat);
 BENCHMARK(BM_Eigen_MatrixToQuat);
 BENCHMARK(BM_Orient_FrameNedToRos);
 BENCHMARK(BM_Eigen_FrameNedToRos);
+BENCHMARK(BM_Plain_FrameNedToRos);
+BENCHMARK(BM_Orient_ImuNedToRos);
+BENCHMARK(BM_Plain_ImuNedToRos);
+BENCHMARK(BM_Orient_ImuCovNedToRos);
+BENCHMARK(BM_Orient_VecBodyToWorld);
+BENCHMARK(BM_Plain_VecBodyToWorld);
+BENCHMARK(BM_Orient_VecNedToRos);
+BENCHMARK(BM_Orient_VecIdentity);
+BENCHMARK(BM_Memcpy_Vec);
 BENCHMARK(BM_Orient_QuatToEuler)->ArgsProduct({benchmark::CreateDenseRange(0, 11, 1), {1, 0}});
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  if (!PlainKernelsAgree()) return 1;
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,16 +1,21 @@
-// orient_load: the service benchmark. Starts orientd and the echo baseline (orient_echo, the
-// same messages with nothing converted) on loopback ports of their own, and measures both
-// alternately, A B then B A, round after round in the same run (--rounds; medians reported,
-// each ratio the median of the rounds' own ratios):
+// orient_load: the service benchmark. Starts orientd and the echo baselines (orient_echo, the
+// same messages with nothing converted; one per --echo_slots) on loopback ports of their own,
+// and measures them alternately, A B then B A, round after round in the same run (--rounds;
+// medians reported, each ratio the median of the rounds' own ratios):
 //   stream    batches of B samples over K concurrent ConvertStreams, pipelined: samples/s
 //   pingpong  one stream, one message in flight: latency p50 and p99 (the two servers take
 //             turns message by message)
 //   unary     K threads of Convert calls: calls/s and samples/s
-// Each conversion is quat@ned → quat@ros, so requests and responses have the same size on
-// both servers. Every loop is bounded by --seconds and talks to 127.0.0.1 only.
+// Each conversion is quat@ned → quat@ros (--record=quat, 4 values a sample) or an IMU record
+// quat+angvel:body+vec:body@ned → @ros (--record=imu, 10 values), so requests and responses
+// have the same size on every server. Streams are compared with the faster echo of each round:
+// orientd's read-ahead (--slots=3) and a wider one (64) are both run, since which is faster
+// depends on the machine; ping-pong (one message in flight) and unary calls do not use it and
+// run the first echo only. Every loop is bounded by --seconds and talks to 127.0.0.1 only.
 //
 //   build/bin/orient_load                         # the whole matrix, a table
 //   build/bin/orient_load --batch=256 --streams=8 --seconds=3 --json
+//   build/bin/orient_load --record=imu --modes=stream --rounds=5
 
 #include <grpcpp/grpcpp.h>
 
@@ -29,6 +34,8 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "bench/server_process.h"
@@ -37,6 +44,13 @@
 
 ABSL_FLAG(std::string, orientd, ORIENT_LOAD_ORIENTD, "Path of the orientd binary.");
 ABSL_FLAG(std::string, echo, ORIENT_LOAD_ECHO, "Path of the orient_echo baseline binary.");
+ABSL_FLAG(std::string, echo_slots, "3,64",
+          "One echo per entry, each with that --slots (read-ahead); streams are compared with "
+          "the faster of them in each round, ping-pong and unary with the first. Empty: one "
+          "--echo started without --slots (another orientd as the baseline, say).");
+ABSL_FLAG(std::string, record, "quat",
+          "What a sample is: quat (quat@ned → quat@ros, 4 values) or imu "
+          "(quat+angvel:body+vec:body@ned → @ros, 10 values).");
 ABSL_FLAG(int, batch, 0, "Samples per message; 0 runs 1, 16, 256 and 4096.");
 ABSL_FLAG(int, streams, 0, "Concurrent streams (or unary threads); 0 runs 1 and 8.");
 ABSL_FLAG(double, seconds, 2.0, "Length of each measurement, per server and round.");
@@ -76,10 +90,24 @@ struct Result {
   double p50_us = 0, p99_us = 0;
 };
 
-std::vector<double> RandomQuaternions(int n) {
+// What is converted: both specs and the values a sample (the same on both sides).
+struct Workload {
+  std::string from, to;
+  int width = 4;
+};
+
+Workload WorkloadNamed(const std::string& record) {
+  if (record == "imu") {
+    return {"quat+angvel:body+vec:body@ned", "quat+angvel:body+vec:body@ros", 10};
+  }
+  return {"quat@ned", "quat@ros", 4};
+}
+
+// n samples of random normal values (orientd normalises the quaternions).
+std::vector<double> RandomValues(const Workload& w, int n) {
   std::mt19937_64 rng(7);
   std::normal_distribution<double> g;
-  std::vector<double> v(4 * n);
+  std::vector<double> v(static_cast<size_t>(w.width) * n);
   for (double& x : v) x = g(rng);
   return v;
 }
@@ -88,9 +116,14 @@ void FillRequest(const std::vector<double>& values, ConvertStreamRequest* r) {
   r->mutable_batch()->mutable_values()->Assign(values.begin(), values.end());
 }
 
-void SetSpecs(ConvertStreamRequest* r) {
-  r->mutable_from()->set_text("quat@ned");
-  r->mutable_to()->set_text("quat@ros");
+void SetSpecs(const Workload& w, ConvertStreamRequest* r) {
+  r->mutable_from()->set_text(w.from);
+  r->mutable_to()->set_text(w.to);
+}
+
+// Samples in a result, from its values: the echo's sample_count assumes quaternions.
+int64_t SamplesIn(const Workload& w, const orient::v1::BatchResult& r) {
+  return r.values_size() / w.width;
 }
 
 std::shared_ptr<grpc::Channel> Connect(const std::string& address) {
@@ -105,9 +138,10 @@ std::shared_ptr<grpc::Channel> Connect(const std::string& address) {
 
 // K pipelined streams: a writer thread per stream sends until the time is up; the stream's
 // reader counts the samples that come back.
-Result Stream(const std::string& address, int batch, int streams, double seconds) {
+Result Stream(const Workload& w, const std::string& address, int batch, int streams,
+              double seconds) {
   const auto channel = Connect(address);
-  const std::vector<double> values = RandomQuaternions(batch);
+  const std::vector<double> values = RandomValues(w, batch);
   std::atomic<int64_t> received{0};
   const auto start = Clock::now();
   const Clock::time_point stop = start + Span(seconds);
@@ -121,7 +155,7 @@ Result Stream(const std::string& address, int batch, int streams, double seconds
       std::thread writer([&] {
         ConvertStreamRequest request;
         FillRequest(values, &request);
-        SetSpecs(&request);
+        SetSpecs(w, &request);
         // At least one request, however late the thread starts (a tiny --seconds in a test).
         for (uint64_t seq = 1; seq == 1 || Clock::now() < stop; ++seq) {
           request.set_sequence(seq);
@@ -132,7 +166,7 @@ Result Stream(const std::string& address, int batch, int streams, double seconds
       });
       ConvertStreamResponse response;
       int64_t mine = 0;
-      while (rw->Read(&response)) mine += response.result().sample_count();
+      while (rw->Read(&response)) mine += SamplesIn(w, response.result());
       writer.join();
       rw->Finish();
       received += mine;
@@ -155,7 +189,7 @@ void SetPercentiles(std::vector<double>* latencies_us, Result* r) {
 // One message in flight on one stream to each server, taking turns message by message: both
 // see the same moments of the machine's noise, which moves a p50 of tens of microseconds by
 // a fifth between runs on this VM. Returns {orientd, echo}.
-std::pair<Result, Result> PingPong(const std::string& orient_address,
+std::pair<Result, Result> PingPong(const Workload& w, const std::string& orient_address,
                                    const std::string& echo_address, int batch, double seconds) {
   struct Side {
     std::unique_ptr<OrientService::Stub> stub;
@@ -165,7 +199,7 @@ std::pair<Result, Result> PingPong(const std::string& orient_address,
     int64_t samples = 0;
     bool ok = true;
   };
-  const std::vector<double> values = RandomQuaternions(batch);
+  const std::vector<double> values = RandomValues(w, batch);
   Side sides[2];
   const std::string* addresses[2] = {&orient_address, &echo_address};
   for (int i = 0; i < 2; ++i) {
@@ -179,7 +213,7 @@ std::pair<Result, Result> PingPong(const std::string& orient_address,
   const auto start = Clock::now();
   const Clock::time_point stop = start + Span(seconds);
   for (uint64_t seq = 1; seq == 1 || (Clock::now() < stop && seq <= 10000000); ++seq) {
-    if (seq == 1) SetSpecs(&request);
+    if (seq == 1) SetSpecs(w, &request);
     request.set_sequence(seq);
     for (Side& side : sides) {
       if (!side.ok) continue;
@@ -188,7 +222,7 @@ std::pair<Result, Result> PingPong(const std::string& orient_address,
       if (!side.ok) continue;
       side.latencies_us.push_back(
           std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
-      side.samples += response.result().sample_count();
+      side.samples += SamplesIn(w, response.result());
     }
     if (seq == 1) request.clear_from(), request.clear_to();
     if (!sides[0].ok && !sides[1].ok) break;
@@ -205,9 +239,10 @@ std::pair<Result, Result> PingPong(const std::string& orient_address,
 }
 
 // K threads of unary calls.
-Result Unary(const std::string& address, int batch, int threads_n, double seconds) {
+Result Unary(const Workload& w, const std::string& address, int batch, int threads_n,
+             double seconds) {
   const auto channel = Connect(address);
-  const std::vector<double> values = RandomQuaternions(batch);
+  const std::vector<double> values = RandomValues(w, batch);
   std::atomic<int64_t> samples{0};
   const auto start = Clock::now();
   const Clock::time_point stop = start + Span(seconds);
@@ -216,8 +251,8 @@ Result Unary(const std::string& address, int batch, int threads_n, double second
     threads.emplace_back([&] {
       auto stub = OrientService::NewStub(channel);
       ConvertRequest request;
-      request.mutable_from()->set_text("quat@ned");
-      request.mutable_to()->set_text("quat@ros");
+      request.mutable_from()->set_text(w.from);
+      request.mutable_to()->set_text(w.to);
       request.mutable_batch()->mutable_values()->Assign(values.begin(), values.end());
       ConvertResponse response;
       int64_t mine = 0;
@@ -225,7 +260,7 @@ Result Unary(const std::string& address, int batch, int threads_n, double second
         grpc::ClientContext context;
         context.set_deadline(Deadline(seconds));
         if (!stub->Convert(&context, request, &response).ok()) break;
-        mine += response.result().sample_count();
+        mine += SamplesIn(w, response.result());
       } while (Clock::now() < stop);
       samples += mine;
     });
@@ -235,10 +270,10 @@ Result Unary(const std::string& address, int batch, int threads_n, double second
   return {samples.load() / elapsed, 0, 0};
 }
 
-Result Measure(const std::string& mode, const std::string& address, int batch, int streams,
-               double seconds) {
-  if (mode == "unary") return Unary(address, batch, streams, seconds);
-  return Stream(address, batch, streams, seconds);
+Result Measure(const Workload& w, const std::string& mode, const std::string& address, int batch,
+               int streams, double seconds) {
+  if (mode == "unary") return Unary(w, address, batch, streams, seconds);
+  return Stream(w, address, batch, streams, seconds);
 }
 
 // The median of `v` (the mean of the middle two for an even count); 0 if empty.
@@ -280,6 +315,67 @@ Summary Summarize(const std::vector<Result>& a, const std::vector<Result>& e) {
   return out;
 }
 
+// An echo baseline: its process and its --slots (0: none given).
+struct Echo {
+  int slots;
+  std::unique_ptr<orient::bench::ServerProcess> process;
+};
+
+// One row of the table: `rounds` rounds of orientd against the echoes in use (all of them for
+// streams, the first for the rest), orientd first in odd rounds and last in even ones.
+// Returns the summary against each round's faster echo; *wins[j] counts the rounds echo j
+// was the faster.
+Summary MeasureRow(const Workload& w, const std::string& m, int b, int k, int rounds,
+                   double seconds, const std::string& orient, const std::vector<Echo>& echoes,
+                   std::vector<int>* wins, std::vector<double>* echo_medians) {
+  const bool latency = m == "pingpong";
+  const size_t used = m == "stream" ? echoes.size() : 1;
+  std::vector<Result> a(rounds), e(rounds);
+  std::vector<std::vector<double>> each(used);
+  wins->assign(echoes.size(), 0);
+  for (int r = 0; r < rounds; ++r) {
+    if (latency) {
+      std::tie(a[r], e[r]) = PingPong(w, orient, echoes[0].process->address(), b, seconds);
+      ++(*wins)[0];
+      each[0].push_back(e[r].samples_per_s);
+    } else {
+      std::vector<Result> er(used);
+      if (r % 2 == 0) a[r] = Measure(w, m, orient, b, k, seconds);
+      for (size_t j = 0; j < used; ++j) {
+        const size_t at = r % 2 == 0 ? j : used - 1 - j;
+        er[at] = Measure(w, m, echoes[at].process->address(), b, k, seconds);
+      }
+      if (r % 2 == 1) a[r] = Measure(w, m, orient, b, k, seconds);
+      size_t best = 0;
+      for (size_t j = 0; j < used; ++j) {
+        each[j].push_back(er[j].samples_per_s);
+        if (er[j].samples_per_s > er[best].samples_per_s) best = j;
+      }
+      e[r] = er[best];
+      ++(*wins)[best];
+    }
+    if (absl::GetFlag(FLAGS_verbose)) {
+      std::fprintf(stderr, "%s B=%d K=%d round %d: orientd %.0f/s p50 %.1f us, echo", m.c_str(), b,
+                   k, r + 1, a[r].samples_per_s, a[r].p50_us);
+      for (size_t j = 0; j < used; ++j) {
+        std::fprintf(stderr, " (slots %d) %.0f/s", echoes[j].slots, each[j].back());
+      }
+      std::fprintf(stderr, " p50 %.1f us\n", e[r].p50_us);
+    }
+  }
+  echo_medians->clear();
+  for (size_t j = 0; j < used; ++j) echo_medians->push_back(Median(each[j]));
+  return Summarize(a, e);
+}
+
+// The echo that was the faster in most rounds: "SLOTS (WINS/ROUNDS)".
+std::string Faster(const std::vector<Echo>& echoes, const std::vector<int>& wins, int rounds) {
+  size_t best = 0;
+  for (size_t j = 0; j < wins.size(); ++j) best = wins[j] > wins[best] ? j : best;
+  const std::string name = echoes[best].slots > 0 ? absl::StrCat(echoes[best].slots) : "as given";
+  return absl::StrFormat("%s (%d/%d)", name, wins[best], rounds);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -297,6 +393,23 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "orient_load: --rounds must be in [1, 100]\n");
     return 2;
   }
+  const std::string record = absl::GetFlag(FLAGS_record);
+  if (record != "quat" && record != "imu") {
+    std::fprintf(stderr, "orient_load: --record must be quat or imu\n");
+    return 2;
+  }
+  const Workload work = WorkloadNamed(record);
+  std::vector<int> slots;
+  for (const absl::string_view s :
+       absl::StrSplit(absl::GetFlag(FLAGS_echo_slots), ',', absl::SkipEmpty())) {
+    int n = 0;
+    if (!absl::SimpleAtoi(s, &n) || n < 1 || n > 1024) {
+      std::fprintf(stderr,
+                   "orient_load: --echo_slots takes numbers in [1, 1024], comma-separated\n");
+      return 2;
+    }
+    slots.push_back(n);
+  }
   std::vector<int> batches = {1, 16, 256, 4096}, streams = {1, 8};
   if (absl::GetFlag(FLAGS_batch) > 0) batches = {absl::GetFlag(FLAGS_batch)};
   if (absl::GetFlag(FLAGS_streams) > 0) streams = {absl::GetFlag(FLAGS_streams)};
@@ -304,63 +417,65 @@ int main(int argc, char** argv) {
   const bool tune_malloc = absl::GetFlag(FLAGS_tune_malloc);
   if (tune_malloc) orient::server::TuneMallocForMessages();
 
-  const std::vector<std::string> malloc_flag = {tune_malloc ? "--tune_malloc=true"
-                                                            : "--tune_malloc=false"};
-  orient::bench::ServerProcess orient(absl::GetFlag(FLAGS_orientd), malloc_flag);
-  orient::bench::ServerProcess echo(absl::GetFlag(FLAGS_echo), malloc_flag);
-  if (orient.address().empty() || echo.address().empty()) {
+  const std::string malloc_flag = tune_malloc ? "--tune_malloc=true" : "--tune_malloc=false";
+  orient::bench::ServerProcess orient(absl::GetFlag(FLAGS_orientd), {malloc_flag});
+  std::vector<Echo> echoes;
+  bool started = !orient.address().empty();
+  if (slots.empty()) slots = {0};  // 0: the binary's own flow control, no --slots
+  for (int n : slots) {
+    std::vector<std::string> flags = {malloc_flag};
+    if (n > 0) flags.push_back(absl::StrCat("--slots=", n));
+    echoes.push_back(
+        {n, std::make_unique<orient::bench::ServerProcess>(absl::GetFlag(FLAGS_echo), flags)});
+    started = started && !echoes.back().process->address().empty();
+  }
+  if (!started) {
     std::fprintf(stderr, "orient_load: could not start %s and %s\n",
                  absl::GetFlag(FLAGS_orientd).c_str(), absl::GetFlag(FLAGS_echo).c_str());
     return 1;
   }
   if (!json) {
-    std::printf("%-9s %6s %7s %16s %16s %7s %18s %18s %9s\n", "mode", "batch", "streams",
+    std::printf(
+        "record %s (%d values a sample); echo: %s\n", record.c_str(), work.width,
+        slots[0] > 0
+            ? absl::StrCat("the faster of --slots=", absl::GetFlag(FLAGS_echo_slots), " each round")
+                  .c_str()
+            : "--echo as given");
+    std::printf("%-9s %6s %7s %16s %16s %7s %18s %18s %9s %12s\n", "mode", "batch", "streams",
                 "orient samples/s", "echo samples/s", "ratio", "orient p50/p99 us",
-                "echo p50/p99 us", "p50 ratio");
+                "echo p50/p99 us", "p50 ratio", "faster echo");
   }
   int failures = 0;
   for (const absl::string_view mode : absl::StrSplit(absl::GetFlag(FLAGS_modes), ',')) {
     const std::string m(mode);
     for (int b : batches) {
       for (int k : (m == "pingpong" ? std::vector<int>{1} : streams)) {
-        // A B, B A, A B …: the same conditions for both, round after round, neither always
-        // first (ping-pong takes turns message by message within each round).
-        const bool latency = m == "pingpong";
-        std::vector<Result> a(rounds), e(rounds);
-        for (int r = 0; r < rounds; ++r) {
-          if (latency) {
-            std::tie(a[r], e[r]) = PingPong(orient.address(), echo.address(), b, seconds);
-          } else if (r % 2 == 0) {
-            a[r] = Measure(m, orient.address(), b, k, seconds);
-            e[r] = Measure(m, echo.address(), b, k, seconds);
-          } else {
-            e[r] = Measure(m, echo.address(), b, k, seconds);
-            a[r] = Measure(m, orient.address(), b, k, seconds);
-          }
-          if (absl::GetFlag(FLAGS_verbose)) {
-            std::fprintf(stderr,
-                         "%s B=%d K=%d round %d: orientd %.0f/s p50 %.1f us, echo %.0f/s "
-                         "p50 %.1f us\n",
-                         m.c_str(), b, k, r + 1, a[r].samples_per_s, a[r].p50_us,
-                         e[r].samples_per_s, e[r].p50_us);
-          }
-        }
-        const Summary sum = Summarize(a, e);
+        std::vector<int> wins;
+        std::vector<double> echo_medians;
+        const Summary sum = MeasureRow(work, m, b, k, rounds, seconds, orient.address(), echoes,
+                                       &wins, &echo_medians);
         if (sum.failed) ++failures;
+        const std::string faster = Faster(echoes, wins, rounds);
         if (json) {
+          std::string each;
+          for (size_t j = 0; j < echo_medians.size(); ++j) {
+            absl::StrAppend(&each, j > 0 ? ", " : "", "\"", echoes[j].slots,
+                            "\": ", absl::StrFormat("%.0f", echo_medians[j]));
+          }
           std::printf(
-              "{\"mode\": \"%s\", \"batch\": %d, \"streams\": %d, \"orient_samples_per_s\": "
-              "%.0f, \"echo_samples_per_s\": %.0f, \"ratio\": %.3f, \"orient_p50_us\": %.1f, "
-              "\"orient_p99_us\": %.1f, \"echo_p50_us\": %.1f, \"echo_p99_us\": %.1f, "
-              "\"p50_ratio\": %.3f}\n",
-              m.c_str(), b, k, sum.orient.samples_per_s, sum.echo.samples_per_s, sum.ratio,
-              sum.orient.p50_us, sum.orient.p99_us, sum.echo.p50_us, sum.echo.p99_us,
-              sum.p50_ratio);
+              "{\"mode\": \"%s\", \"record\": \"%s\", \"batch\": %d, \"streams\": %d, "
+              "\"orient_samples_per_s\": %.0f, \"echo_samples_per_s\": %.0f, \"ratio\": %.3f, "
+              "\"orient_p50_us\": %.1f, \"orient_p99_us\": %.1f, \"echo_p50_us\": %.1f, "
+              "\"echo_p99_us\": %.1f, \"p50_ratio\": %.3f, \"faster_echo\": \"%s\", "
+              "\"echo_samples_per_s_by_slots\": {%s}}\n",
+              m.c_str(), record.c_str(), b, k, sum.orient.samples_per_s, sum.echo.samples_per_s,
+              sum.ratio, sum.orient.p50_us, sum.orient.p99_us, sum.echo.p50_us, sum.echo.p99_us,
+              sum.p50_ratio, faster.c_str(), each.c_str());
         } else {
-          std::printf("%-9s %6d %7d %16.0f %16.0f %7.3f %8.1f/%-9.1f %8.1f/%-9.1f %9.3f\n",
+          std::printf("%-9s %6d %7d %16.0f %16.0f %7.3f %8.1f/%-9.1f %8.1f/%-9.1f %9.3f %12s\n",
                       m.c_str(), b, k, sum.orient.samples_per_s, sum.echo.samples_per_s, sum.ratio,
                       sum.orient.p50_us, sum.orient.p99_us, sum.echo.p50_us, sum.echo.p99_us,
-                      sum.p50_ratio);
+                      sum.p50_ratio, faster.c_str());
         }
         std::fflush(stdout);
       }

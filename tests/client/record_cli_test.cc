@@ -258,7 +258,7 @@ TEST_F(RecordCliTest, DescribePrintsItemKindsAndTheCovarianceTolerance) {
   EXPECT_THAT(r.out, HasSubstr("\nRecord items ("));
   EXPECT_THAT(r.out, HasSubstr("  vec        3  values x y z             options: body world\n"));
   EXPECT_THAT(r.out, HasSubstr("  angvel     3  values x y z             options: body world rad "
-                               "deg (axial)\n"));
+                               "deg derived (axial)\n"));
   EXPECT_THAT(r.out, HasSubstr("  cov        9  values xx xy ... zz      options: body world\n"));
   EXPECT_THAT(r.out, HasSubstr("  cov6       36 values x_x x_y ... rz_rz options: body world "
                                "(axial)\n"));

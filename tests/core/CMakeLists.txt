@@ -19,3 +19,8 @@ orient_core_test(stream_test)
 orient_core_test(batch_test)
 # The batch kernels against their scalar reference: white-box.
 target_link_libraries(batch_test PRIVATE Orient::core_internal)
+# Records (docs/conventions.md §8): the grammar, and the maths against the Eigen oracle;
+# record_test also checks SmallestEigenvalue, white-box.
+orient_core_test(record_spec_test)
+orient_core_test(record_test)
+target_link_libraries(record_test PRIVATE Orient::core_internal)

@@ -66,6 +66,7 @@ def test_metric_names_follow_prometheus_conventions(server):
         "orient_rpcs_total": "counter",
         "orient_samples_total": "counter",
         "orient_sample_errors_total": "counter",
+        "orient_derived_outputs_total": "counter",
         "orient_batch_samples": "histogram",
         "orient_rpc_duration_seconds": "histogram",
         "orient_stream_message_duration_seconds": "histogram",

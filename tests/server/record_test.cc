@@ -390,9 +390,11 @@ TEST_F(RecordTest, DescribeListsItemKindsAndTheCovarianceTolerance) {
     EXPECT_EQ(k.axial(), want[i].axial);
     EXPECT_FALSE(k.description().empty());
     if (k.kind() == v1::ITEM_KIND_ANGULAR_VELOCITY) {
-      EXPECT_THAT(k.options(), ElementsAre("body", "world", "rad", "deg"));
+      EXPECT_THAT(k.options(), ElementsAre("body", "world", "rad", "deg", "derived"));
+      EXPECT_TRUE(k.derivable());
     } else {
       EXPECT_THAT(k.options(), ElementsAre("body", "world"));
+      EXPECT_FALSE(k.derivable());
     }
   }
   EXPECT_THAT(d.item_kinds(0).component_names(), ElementsAre("x", "y", "z"));
