@@ -50,8 +50,10 @@ void ConvertStreamReactor::OnReadDone(bool ok) {
     const absl::Time now = absl::Now();
     if (ok) last_progress_ = now;
     if (!ok) {
-      // The client half-closed (or the call is gone): answer what is queued, then OK.
+      // The client half-closed (or the call is gone): answer what is queued — and what the
+      // stream still holds, in an end-of-stream response — then OK.
       read_closed_ = true;
+      flush_pending_ = session_.started() && session_.has_pending();
       EndLocked(grpc::Status::OK);
       finish = ContinueLocked();
     } else if (finish_called_ || cancelled_) {
@@ -104,6 +106,16 @@ void ConvertStreamReactor::Process() {
 
 std::optional<grpc::Status> ConvertStreamReactor::ContinueLocked() {
   if (finish_called_) return std::nullopt;
+  if (flush_pending_ && !converting_ && !free_.empty() && !cancelled_ && !write_failed_) {
+    // One sample or one window: small enough to convert under the lock.
+    flush_pending_ = false;
+    Response* response = free_.back();
+    free_.pop_back();
+    session_.Finish(response);
+    shared_.metrics->RecordBatch(Rpc::kConvertStream, session_.last_batch());
+    ready_[(ready_head_ + ready_count_) % kSlots] = response;
+    ++ready_count_;
+  }
   if (cancelled_ || write_failed_) {
     // Nobody will read these: give the slots back (the one being written returns in
     // OnWriteDone).
@@ -126,7 +138,8 @@ std::optional<grpc::Status> ConvertStreamReactor::ContinueLocked() {
     StartRead(&request_);
   }
   // A read may still be outstanding here (Stop, cancellation): Finish ends it with ok=false.
-  if (end_.has_value() && !writing_ && ready_count_ == 0 && !converting_) {
+  if (end_.has_value() && !writing_ && ready_count_ == 0 && !converting_ &&
+      (!flush_pending_ || cancelled_ || write_failed_)) {
     finish_called_ = true;
     return *end_;
   }

@@ -10,6 +10,7 @@
 #include "orient/core/quaternion.h"
 #include "orient/core/rotation_matrix.h"
 #include "orient/core/spec_catalog.h"
+#include "orient/core/stream.h"
 #include "orient/server/proto_convert.h"
 
 #ifndef ORIENT_VERSION
@@ -98,8 +99,17 @@ void AddItemKinds(v1::DescribeResponse* d) {
         if (o.group == OptionGroup::kUnit) info->add_options(o.word);
       }
     }
+    if (k.derivable) info->add_options(kDerivedWord);
     info->set_axial(k.axial);
     info->set_description(k.description);
+    info->set_derivable(k.derivable);
+  }
+  for (const ResampleMethodInfo& m : ResampleMethods()) {
+    v1::ResampleMethodInfo* info = d->add_resample_methods();
+    info->set_name(m.name);
+    info->set_method(ResampleMethodToProto(m.method));
+    info->set_is_default(m.is_default);
+    info->set_description(m.description);
   }
 }
 

@@ -68,6 +68,14 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
                             .Name("orient_sample_errors_total")
                             .Help("Samples rejected (the call goes on), by kind.")
                             .Register(*registry_);
+  auto& derived = prometheus::BuildCounter()
+                      .Name("orient_derived_outputs_total")
+                      .Help(
+                          "Stream outputs whose derived items (docs/conventions.md §9) are "
+                          "one-sided or could not be computed, by estimate.")
+                      .Register(*registry_);
+  derived_one_sided_ = &derived.Add({{"estimate", "one_sided"}});
+  derived_unavailable_ = &derived.Add({{"estimate", "unavailable"}});
   auto& batch_samples = prometheus::BuildHistogram()
                             .Name("orient_batch_samples")
                             .Help("Samples per accepted batch, by method.")
@@ -119,6 +127,12 @@ void Metrics::RecordBatch(Rpc rpc, const ConversionSummary& batch) {
   for (SampleError kind : kSampleErrors) {
     const int64_t n = batch.errors_by_kind[static_cast<int>(kind)];
     if (n > 0) sample_errors_[static_cast<int>(kind)]->Increment(static_cast<double>(n));
+  }
+  if (batch.derived_one_sided > 0) {
+    derived_one_sided_->Increment(static_cast<double>(batch.derived_one_sided));
+  }
+  if (batch.derived_unavailable > 0) {
+    derived_unavailable_->Increment(static_cast<double>(batch.derived_unavailable));
   }
 }
 

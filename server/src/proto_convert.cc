@@ -71,6 +71,16 @@ constexpr EnumRow<ItemKind, v1::ItemKind> kItemKinds[] = {
     {ItemKind::kCovariance, v1::ITEM_KIND_COVARIANCE},
     {ItemKind::kCovariance6, v1::ITEM_KIND_COVARIANCE6},
 };
+constexpr EnumRow<ResampleMethod, v1::ResampleMethod> kResampleMethods[] = {
+    {ResampleMethod::kSlerp, v1::RESAMPLE_METHOD_SLERP},
+    {ResampleMethod::kMean, v1::RESAMPLE_METHOD_MEAN},
+};
+constexpr EnumRow<DerivedStatus, v1::DerivedStatus> kDerivedStatuses[] = {
+    {DerivedStatus::kNone, v1::DERIVED_STATUS_UNSPECIFIED},
+    {DerivedStatus::kCentred, v1::DERIVED_STATUS_CENTRED},
+    {DerivedStatus::kOneSided, v1::DERIVED_STATUS_ONE_SIDED},
+    {DerivedStatus::kUnavailable, v1::DERIVED_STATUS_UNAVAILABLE},
+};
 constexpr EnumRow<ItemAxes, v1::ItemAxes> kItemAxes[] = {
     {ItemAxes::kBody, v1::ITEM_AXES_BODY},
     {ItemAxes::kWorld, v1::ITEM_AXES_WORLD},
@@ -163,6 +173,7 @@ absl::StatusOr<SpecFields> FieldsFromProto(const v1::StructuredSpec& s) {
     ORIENT_RETURN_IF_ERROR(Decode(kItemAxes, wire.axes(), path + "axes", &item.axes));
     ORIENT_RETURN_IF_ERROR(Decode(kUnits, wire.unit(), path + "unit", &item.unit));
     item.name = wire.name();
+    item.derived = wire.derived();
   }
   return f;
 }
@@ -259,6 +270,10 @@ absl::StatusOr<StreamOptions> StreamOptionsFromProto(const v1::StreamOptions& op
   o.continuous = options.continuous();
   o.resample_hz = options.resample_hz();
   o.max_gap_ns = options.max_gap_ns();
+  std::optional<ResampleMethod> method;
+  ORIENT_RETURN_IF_ERROR(WithPath(
+      "options", Decode(kResampleMethods, options.resample_method(), "resample_method", &method)));
+  if (method) o.resample_method = *method;
   absl::Status valid = ValidateStreamOptions(o);
   if (!valid.ok()) return WithPath("options", valid);
   return o;
@@ -280,6 +295,8 @@ void FillStreamSummary(const ConversionSummary& from, v1::StreamSummary* summary
   summary->set_gaps(from.gaps);
   summary->set_skipped_grid_points(from.skipped_grid_points);
   summary->set_covariances_not_provided(from.covariances_not_provided);
+  summary->set_derived_one_sided(from.derived_one_sided);
+  summary->set_derived_unavailable(from.derived_unavailable);
 }
 
 void FillGaps(absl::Span<const Gap> from, google::protobuf::RepeatedPtrField<v1::StreamGap>* gaps) {
@@ -308,6 +325,26 @@ OutputSink::Buffers ResultWriter::Reserve(size_t outputs, int width, bool gimbal
         absl::MakeSpan(SizeForOverwrite(result_->mutable_timestamps_ns(), n), outputs);
   }
   return b;
+}
+
+absl::Span<DerivedStatus> ResultWriter::ReserveDerived(size_t outputs) {
+  derived_.resize(outputs);
+  return absl::MakeSpan(derived_);
+}
+
+void ResultWriter::Finish() {
+  if (derived_.empty()) return;
+  auto* field = result_->mutable_derived_status();
+  field->Reserve(static_cast<int>(derived_.size()));
+  for (DerivedStatus d : derived_) field->Add(kDerivedStatuses[static_cast<int>(d)].wire);
+  derived_.clear();
+}
+
+v1::ResampleMethod ResampleMethodToProto(ResampleMethod m) {
+  for (const auto& row : kResampleMethods) {
+    if (row.core == m) return row.wire;
+  }
+  return v1::RESAMPLE_METHOD_UNSPECIFIED;
 }
 
 void FinishResult(const Converter& converter, const BatchReport& report, v1::BatchResult* result) {

@@ -68,6 +68,7 @@ absl::Status StreamSession::Handle(const v1::ConvertStreamRequest& req,
   if (first) LogStart();
 
   response->set_sequence(req.sequence());
+  response->set_end_of_stream(false);
   if (req.has_from() || req.has_to()) {
     *response->mutable_conversion() = entry_->info;
   } else {
@@ -83,10 +84,28 @@ absl::Status StreamSession::Handle(const v1::ConvertStreamRequest& req,
       req.sequence(),
       WithPath("batch",
                stream_->Process(Values(req.batch()), Timestamps(req.batch()), &sink, &report_))));
+  sink.Finish();
   FinishResult(converter, report_, result);
   FillGaps(report_.gaps, response->mutable_gaps());
   FillStreamSummary(stream_->summary(), response->mutable_summary());
+  last_sequence_ = req.sequence();
   return ForRequest(req.sequence(), CheckResultSize(*result, options_));
+}
+
+bool StreamSession::has_pending() const { return stream_.has_value() && stream_->has_pending(); }
+
+void StreamSession::Finish(v1::ConvertStreamResponse* response) {
+  response->set_sequence(last_sequence_);
+  response->clear_conversion();
+  response->set_source_id(source_id_);
+  v1::BatchResult* result = response->mutable_result();
+  ResultWriter sink(result);
+  stream_->Finish(&sink, &report_);
+  sink.Finish();
+  FinishResult(stream_->converter(), report_, result);
+  FillGaps(report_.gaps, response->mutable_gaps());
+  FillStreamSummary(stream_->summary(), response->mutable_summary());
+  response->set_end_of_stream(true);
 }
 
 void StreamSession::LogStart() const {

@@ -140,10 +140,11 @@ class ConvertStreamReactor final
   std::array<Response*, kSlots> ready_ ABSL_GUARDED_BY(mu_) = {};
   int ready_head_ ABSL_GUARDED_BY(mu_) = 0;
   int ready_count_ ABSL_GUARDED_BY(mu_) = 0;
-  bool reading_ ABSL_GUARDED_BY(mu_) = false;      // a StartRead is outstanding
-  bool converting_ ABSL_GUARDED_BY(mu_) = false;   // Process is queued or running
-  bool writing_ ABSL_GUARDED_BY(mu_) = false;      // a StartWrite is outstanding
-  bool read_closed_ ABSL_GUARDED_BY(mu_) = false;  // the client half-closed (or the read failed)
+  bool reading_ ABSL_GUARDED_BY(mu_) = false;        // a StartRead is outstanding
+  bool converting_ ABSL_GUARDED_BY(mu_) = false;     // Process is queued or running
+  bool writing_ ABSL_GUARDED_BY(mu_) = false;        // a StartWrite is outstanding
+  bool read_closed_ ABSL_GUARDED_BY(mu_) = false;    // the client half-closed (or the read failed)
+  bool flush_pending_ ABSL_GUARDED_BY(mu_) = false;  // an end-of-stream response is owed
   bool write_failed_ ABSL_GUARDED_BY(mu_) = false;
   bool cancelled_ ABSL_GUARDED_BY(mu_) = false;
   bool stopped_ ABSL_GUARDED_BY(mu_) = false;

@@ -75,6 +75,8 @@ class Metrics {
   std::array<prometheus::Counter*, kRpcCount> rpcs_ok_;  // the common case, looked up once
   std::array<prometheus::Counter*, kRpcCount> samples_;
   std::array<prometheus::Counter*, kSampleErrorKinds> sample_errors_;  // [0] unused
+  prometheus::Counter* derived_one_sided_ = nullptr;
+  prometheus::Counter* derived_unavailable_ = nullptr;
   std::array<prometheus::Histogram*, kRpcCount> batch_samples_;
   std::array<prometheus::Histogram*, kRpcCount> rpc_duration_;  // [kConvertStream] unused
   prometheus::Histogram* stream_message_duration_;

@@ -11,6 +11,7 @@
 #define ORIENT_SERVER_PROTO_CONVERT_H_
 
 #include <cstdint>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -48,6 +49,7 @@ v1::Representation RepresentationToProto(Representation r);
 v1::EulerAxes EulerAxesToProto(const EulerSequence& sequence);
 v1::EulerKind EulerKindToProto(const EulerSequence& sequence);
 v1::ItemKind ItemKindToProto(ItemKind kind);
+v1::ResampleMethod ResampleMethodToProto(ResampleMethod method);
 v1::SampleErrorCode SampleErrorCodeToProto(SampleError error);
 
 // Returns the core options of a wire StreamOptions. Errors (kInvalidArgument) are the core's
@@ -74,9 +76,13 @@ class ResultWriter final : public OutputSink {
  public:
   explicit ResultWriter(v1::BatchResult* result) : result_(result) {}
   Buffers Reserve(size_t outputs, int width, bool gimbal_flags, bool timestamps) override;
+  absl::Span<DerivedStatus> ReserveDerived(size_t outputs) override;
+  // Writes the derived statuses (wire enums, not the core's bytes) into the result.
+  void Finish();
 
  private:
   v1::BatchResult* result_;
+  std::vector<DerivedStatus> derived_;
 };
 
 // Completes a result that a ResultWriter filled: the input sample count, and a SampleError

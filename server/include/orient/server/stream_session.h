@@ -46,6 +46,13 @@ class StreamSession {
   // first valid request.
   absl::Status Handle(const v1::ConvertStreamRequest& request, v1::ConvertStreamResponse* response);
 
+  // True if the stream holds outputs back (a derived item, mean resampling): after the client
+  // half-closes, Finish answers them in one more response.
+  bool has_pending() const;
+  // The end-of-stream response: the outputs still held, the final summary, end_of_stream set,
+  // the last request's sequence. Only after started().
+  void Finish(v1::ConvertStreamResponse* response);
+
   // The counts of the last request's batch (the metrics), and of the whole stream.
   const ConversionSummary& last_batch() const { return report_.counts; }
   ConversionSummary summary() const;
@@ -76,6 +83,7 @@ class StreamSession {
   BatchReport report_;
   int64_t spec_changes_ = 0;
   int64_t requests_ = 0;
+  uint64_t last_sequence_ = 0;
 };
 
 }  // namespace orient::server
