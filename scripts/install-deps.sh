@@ -19,6 +19,9 @@ BUILD_PACKAGES=(
   build-essential cmake pkg-config
   # libraries
   libabsl-dev libprotobuf-dev protobuf-compiler libgrpc++-dev protobuf-compiler-grpc
+  # gRPC's own .proto files: grpc.health.v1, which orientd serves and the clients call, and
+  # grpc.reflection.v1alpha for the reflection test
+  grpc-proto
   # orientd's Prometheus metrics (--metrics_listen)
   prometheus-cpp-dev
 )

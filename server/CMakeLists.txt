@@ -11,6 +11,7 @@ add_library(orient_server_lib
   src/converter_cache.cc
   src/convert_stream_reactor.cc
   src/describe.cc
+  src/health_service.cc
   src/limits.cc
   src/listener_watch.cc
   src/log.cc

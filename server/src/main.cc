@@ -15,7 +15,6 @@
 // UNAVAILABLE, and orientd exits 0. A second signal exits at once (status 1).
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/grpcpp.h>
-#include <grpcpp/health_check_service_interface.h>
 #include <pthread.h>
 #include <signal.h>
 
@@ -36,6 +35,7 @@
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
 #include "orient/base/status_macros.h"
+#include "orient/server/health_service.h"
 #include "orient/server/limits.h"
 #include "orient/server/limits_flags.h"
 #include "orient/server/log.h"
@@ -226,8 +226,10 @@ std::string BoundAddress(const std::string& listen, int port) {
 // server and the listener watch. Errors: kInvalidArgument for a malformed --metrics_listen
 // (exit 2); otherwise a port, gRPC's or the metrics', that cannot be bound (exit 1).
 absl::StatusOr<Serving> StartServing(const OrientdConfig& config,
-                                     orient::server::OrientService* service) {
-  grpc::EnableDefaultHealthCheckService(true);
+                                     orient::server::OrientService* service,
+                                     orient::server::HealthService* health) {
+  // Our health service, not gRPC's built-in one: reflection can describe only ours.
+  grpc::EnableDefaultHealthCheckService(false);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   LogEvent("open_files")
       .Add("result", orient::server::RaiseOpenFileLimit(config.limits.open_files))
@@ -238,7 +240,8 @@ absl::StatusOr<Serving> StartServing(const OrientdConfig& config,
   builder.AddListeningPort(config.listen, config.security.credentials, &port)
       .SetMaxReceiveMessageSize(static_cast<int>(config.options.max_message_bytes))
       .SetMaxSendMessageSize(static_cast<int>(config.options.max_message_bytes))
-      .RegisterService(service);
+      .RegisterService(service)
+      .RegisterService(health);
   Serving serving;
   serving.server = builder.BuildAndStart();
   if (serving.server == nullptr || port == 0) {
@@ -246,9 +249,7 @@ absl::StatusOr<Serving> StartServing(const OrientdConfig& config,
         "cannot listen on ", config.listen,
         config.security.tls ? " (or gRPC refused --tls_cert/--tls_key: see its log above)" : ""));
   }
-  grpc::HealthCheckServiceInterface* health = serving.server->GetHealthCheckService();
-  health->SetServingStatus(true);
-  health->SetServingStatus(orient::v1::OrientService::service_full_name(), true);
+  health->SetAllServing(true);
 
   if (!config.metrics_listen.empty()) {
     absl::StatusOr<std::unique_ptr<orient::server::MetricsServer>> metrics =
@@ -307,7 +308,8 @@ void ExitOnSecondSignal(const sigset_t& signals) {
 
 // The graceful shutdown after `sig`, step by step as the top of this file tells it.
 void ShutDown(const OrientdConfig& config, int sig, const sigset_t& signals,
-              orient::server::OrientService* service, Serving* serving) {
+              orient::server::OrientService* service, orient::server::HealthService* health,
+              Serving* serving) {
   const absl::Time grace_end = absl::Now() + config.shutdown_grace;
   LogEvent("shutdown_start")
       .Add("signal", SignalName(sig))
@@ -318,10 +320,12 @@ void ShutDown(const OrientdConfig& config, int sig, const sigset_t& signals,
   ExitOnSecondSignal(signals);
 
   if (serving->watch != nullptr) serving->watch->Stop();  // Shutdown closes the listener on purpose
-  serving->server->GetHealthCheckService()->SetServingStatus(false);
+  health->SetAllServing(false);
   // Health watchers (clients' round_robin) learn NOT_SERVING and stop picking this server;
   // calls that still arrive meanwhile are served, not refused.
   absl::SleepFor(config.shutdown_delay);
+  // Health watches end now, or they would hold Shutdown below until its hard deadline.
+  health->Shutdown();
   // Stops accepting calls and waits for those in flight; past the hard deadline it cancels
   // them (a backstop: the streams are ended cleanly below before that).
   grpc::Server* server = serving->server.get();
@@ -353,7 +357,8 @@ int main(int argc, char** argv) {
 
   orient::server::OrientService service(config->options, config->worker_threads);
   service.RequireTokens(config->security.tokens);
-  absl::StatusOr<Serving> serving = StartServing(*config, &service);
+  orient::server::HealthService health({"", orient::v1::OrientService::service_full_name()});
+  absl::StatusOr<Serving> serving = StartServing(*config, &service, &health);
   if (!serving.ok()) {
     const bool bad_flag = serving.status().code() == absl::StatusCode::kInvalidArgument;
     return Refuse(serving.status(), bad_flag ? 2 : 1);
@@ -361,6 +366,6 @@ int main(int argc, char** argv) {
   AnnounceServing(*config, *serving);
 
   const int sig = WaitForSignal(signals);
-  ShutDown(*config, sig, signals, &service, &*serving);
+  ShutDown(*config, sig, signals, &service, &health, &*serving);
   return 0;
 }
