@@ -8,4 +8,4 @@ target_include_directories(orient_base
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(orient_base
   PUBLIC absl::status absl::statusor absl::strings
-  PRIVATE orient_warnings)
+  PRIVATE $<BUILD_INTERFACE:orient_warnings>)

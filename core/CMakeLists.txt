@@ -25,7 +25,7 @@ target_include_directories(orient_core
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(orient_core
   PUBLIC Orient::base absl::status absl::statusor absl::strings absl::span
-  PRIVATE orient_warnings)
+  PRIVATE $<BUILD_INTERFACE:orient_warnings>)
 # No contraction into FMA (GCC's default for C++): the scalar reference and the three builds of
 # the batch kernels compute the same bits. Private: no public header holds inline arithmetic,
 # so a user of the library need not compile with it; code that includes the internal kernels

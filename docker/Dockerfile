@@ -22,6 +22,7 @@ RUN bash scripts/install-deps.sh --build && rm -rf /var/lib/apt/lists/*
 # The sources the build needs; tests/ and bench/ are left out (BUILD_TESTING=OFF, and the top
 # CMakeLists.txt adds bench/ only when it exists).
 COPY CMakeLists.txt CMakeLists.txt
+COPY cmake cmake
 COPY base base
 COPY core core
 COPY proto proto

@@ -31,6 +31,7 @@ set(ORIENT_HEALTH_PROTO_FILE grpc/health/v1/health.proto CACHE INTERNAL
     "the health .proto, relative to ORIENT_HEALTH_PROTO_ROOT")
 
 set(_gen_dir ${CMAKE_CURRENT_BINARY_DIR}/gen)
+set(ORIENT_PROTO_GEN_DIR ${_gen_dir} CACHE INTERNAL "where the generated C++ headers are")
 set(_tu_dir ${CMAKE_CURRENT_BINARY_DIR}/tu)
 set(_srcs)
 set(_hdrs)

@@ -13,4 +13,4 @@ target_include_directories(orient_client
 target_link_libraries(orient_client
   PUBLIC Orient::proto Orient::base gRPC::grpc++
          absl::status absl::statusor absl::strings absl::synchronization absl::time absl::span
-  PRIVATE orient_warnings)
+  PRIVATE $<BUILD_INTERFACE:orient_warnings>)
