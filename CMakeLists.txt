@@ -59,6 +59,8 @@ endif()
 # cmake --install: programs, libraries, headers, the CMake and pkg-config packages, the Python
 # package and the docs (cmake/install.cmake says where).
 include(cmake/install.cmake)
+# `make package`: the .deb packages (cmake/package.cmake).
+include(cmake/package.cmake)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()

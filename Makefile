@@ -4,7 +4,7 @@ BUILD_TYPE ?= RelWithDebInfo
 JOBS ?= $(shell nproc)
 LISTEN ?= 127.0.0.1:50051
 
-.PHONY: all deps configure build test run bench clean test-sanitize fuzz format
+.PHONY: all deps configure build test run bench clean test-sanitize fuzz format package
 
 all: build
 
@@ -42,6 +42,12 @@ bench: build
 
 clean:
 	rm -rf $(BUILD_DIR)
+
+# The Debian packages orient, orient-dev and python3-orient, in $(BUILD_DIR), from the install
+# rules (cmake/package.cmake; docs/deploy.md, "Debian package and systemd").
+package: build
+	cd $(BUILD_DIR) && cpack
+	@ls -l $(BUILD_DIR)/*.deb
 
 # Lays out every C++ file as .clang-format says (clang-format 14); make test checks it.
 format:

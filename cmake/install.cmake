@@ -11,6 +11,7 @@
 #   LIBDIR/pkgconfig/             orient-core.pc, orient-client.pc
 #   lib/python3/dist-packages/orient/   the Python package (Debian's place for python3 modules)
 #   share/doc/orient/             README and docs/
+#   lib/systemd/system/orientd.service, etc/orient/orientd.flags (/etc/orient/ on a /usr prefix)
 #
 # Only what a consumer needs crosses: the include roots, the libraries and their link
 # dependencies. Our warnings, -ffp-contract=off and the sanitizers are PRIVATE or directory
@@ -66,6 +67,17 @@ if(TARGET orient_client)
     COMPONENT dev)
 endif()
 
+# A stripped installation (`cmake --install --strip`, and the .deb) keeps the archives' symbols,
+# which a consumer links by, and drops only their debug sections (4/5 of their size).
+install(CODE "if(CMAKE_INSTALL_DO_STRIP)
+  foreach(_lib base core proto client)
+    set(_a \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/liborient_\${_lib}.a\")
+    if(EXISTS \"\${_a}\")
+      execute_process(COMMAND \"${CMAKE_STRIP}\" --strip-debug \"\${_a}\" COMMAND_ERROR_IS_FATAL ANY)
+    endif()
+  endforeach()
+endif()" COMPONENT dev)
+
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/OrientConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/OrientConfig.cmake
   INSTALL_DESTINATION ${ORIENT_INSTALL_CMAKEDIR})
@@ -86,12 +98,18 @@ foreach(_pc IN LISTS _components)
     DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig COMPONENT dev)
 endforeach()
 
-# The programs.
+# The programs, and orientd as a systemd service (deploy/systemd: the unit, configured for the
+# install prefix, and its flags file).
 foreach(_program orientd orient_cli)
   if(TARGET ${_program})
     install(TARGETS ${_program} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
   endif()
 endforeach()
+if(TARGET orientd AND EXISTS ${PROJECT_SOURCE_DIR}/deploy/systemd)
+  install(CODE "set(ORIENT_SYSTEMD_SOURCE \"${PROJECT_SOURCE_DIR}/deploy/systemd\")
+set(ORIENT_SYSTEMD_STAGING \"${CMAKE_BINARY_DIR}/systemd\")" COMPONENT runtime)
+  install(SCRIPT ${PROJECT_SOURCE_DIR}/cmake/install_systemd.cmake COMPONENT runtime)
+endif()
 
 # The Python package as the build assembled it (its generated stubs included).
 if(TARGET orient_python)

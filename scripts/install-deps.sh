@@ -46,6 +46,10 @@ TEST_PACKAGES=(
   clang-tidy-14
   # make bench's outside HTTP/2 load tool, h2load (bench/h2load_unary.py)
   nghttp2-client
+  # make package: dpkg-shlibdeps computes the .deb's Depends (cmake/package.cmake)
+  dpkg-dev
+  # tests/package checks orientd.service with systemd-analyze verify
+  systemd
 )
 
 # The packages owning every shared library build/bin/orientd and build/bin/orient link

@@ -22,6 +22,7 @@ add_library(orient_server_lib
   src/status_mapping.cc
   src/stream_registry.cc
   src/stream_session.cc
+  src/systemd_notify.cc
   src/token_auth.cc
   src/work_queue.cc
 )

@@ -8,6 +8,9 @@
 // Security (--tls_cert, --tls_key, --tls_client_ca, --auth_token_file) is orient/server/security.h;
 // all of it is off by default, and plaintext off loopback logs a loud warning.
 //
+// Under systemd (Type=notify, deploy/systemd/orientd.service) it sends READY=1 once it serves
+// and STOPPING=1 on the signal (orient/server/systemd_notify.h).
+//
 // SIGINT / SIGTERM: graceful shutdown. Health turns NOT_SERVING; for --shutdown_delay new
 // calls are still accepted (clients watching health move away meanwhile), then no new call is
 // accepted; open streams go on being answered until their clients close them or
@@ -31,6 +34,7 @@
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/string_view.h"
 #include "absl/synchronization/mutex.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
@@ -44,6 +48,7 @@
 #include "orient/server/orient_service.h"
 #include "orient/server/security.h"
 #include "orient/server/service_options.h"
+#include "orient/server/systemd_notify.h"
 
 ABSL_FLAG(std::string, listen, "127.0.0.1:50051",
           "Address to listen on, HOST:PORT. Loopback by default; 0.0.0.0:PORT to serve the "
@@ -289,6 +294,18 @@ void AnnounceServing(const OrientdConfig& config, const Serving& serving) {
   orient::server::LogSecurity(serving.address, config.security_flags, config.security);
 }
 
+// Tells systemd `state` when orientd runs as a unit of Type=notify (deploy/systemd); logs why
+// it could not. orientd goes on either way: systemd then fails the start on its timeout.
+void TellSystemd(absl::string_view state) {
+  absl::StatusOr<bool> sent = orient::server::NotifySystemd(state);
+  if (!sent.ok()) {
+    LogEvent("systemd_notify_failed", LogLevel::kWarning)
+        .Add("state", state)
+        .Add("msg", sent.status().message())
+        .Log();
+  }
+}
+
 // Waits for SIGINT or SIGTERM (blocked in every thread) and returns it.
 int WaitForSignal(const sigset_t& signals) {
   int sig = 0;
@@ -317,6 +334,7 @@ void ShutDown(const OrientdConfig& config, int sig, const sigset_t& signals,
       .AddSeconds("delay_s", config.shutdown_delay)
       .AddSeconds("grace_s", config.shutdown_grace)
       .Log();
+  TellSystemd("STOPPING=1\nSTATUS=shutting down");
   ExitOnSecondSignal(signals);
 
   if (serving->watch != nullptr) serving->watch->Stop();  // Shutdown closes the listener on purpose
@@ -364,6 +382,8 @@ int main(int argc, char** argv) {
     return Refuse(serving.status(), bad_flag ? 2 : 1);
   }
   AnnounceServing(*config, *serving);
+  // Only now: systemd starts the units ordered after orientd once it hears READY=1.
+  TellSystemd(absl::StrCat("READY=1\nSTATUS=serving on ", serving->address));
 
   const int sig = WaitForSignal(signals);
   ShutDown(*config, sig, signals, &service, &health, &*serving);

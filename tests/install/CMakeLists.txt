@@ -8,4 +8,5 @@ if(ORIENT_SANITIZE OR ORIENT_FUZZ)
 endif()
 add_test(NAME install.consumer
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR})
-set_tests_properties(install.consumer PROPERTIES TIMEOUT 600 LABELS install)
+set_tests_properties(install.consumer PROPERTIES TIMEOUT 600 LABELS install
+                     RESOURCE_LOCK orient_install)

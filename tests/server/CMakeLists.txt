@@ -53,6 +53,12 @@ gtest_discover_tests(server_stream_session_test DISCOVERY_TIMEOUT 60 PROPERTIES 
 add_executable(limits_lib_test limits_lib_test.cc)
 target_link_libraries(limits_lib_test PRIVATE orient_server_lib GTest::gtest_main orient_warnings)
 gtest_discover_tests(limits_lib_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 LABELS server)
+# orient/server/systemd_notify.h against a socket of the test's own.
+add_executable(server_systemd_notify_test systemd_notify_test.cc)
+target_link_libraries(server_systemd_notify_test PRIVATE
+  orient_server_lib GTest::gtest GTest::gtest_main orient_warnings)
+gtest_discover_tests(server_systemd_notify_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60
+                     LABELS server)
 # The logs and the metrics alone (the metrics test reads the registry through prometheus-cpp).
 find_package(prometheus-cpp CONFIG REQUIRED)
 foreach(_unit log_test metrics_test)
