@@ -4,7 +4,7 @@ BUILD_TYPE ?= RelWithDebInfo
 JOBS ?= $(shell nproc)
 LISTEN ?= 127.0.0.1:50051
 
-.PHONY: all deps configure build test run bench clean test-sanitize fuzz format package
+.PHONY: all deps configure build test run bench clean test-sanitize fuzz format package image-test
 
 all: build
 
@@ -48,6 +48,12 @@ clean:
 package: build
 	cd $(BUILD_DIR) && cpack
 	@ls -l $(BUILD_DIR)/*.deb
+
+# Builds every image of docker/Dockerfile with docker or podman and runs them on loopback,
+# checked from outside (scripts/image-test.sh; docs/deploy.md). Needs a working engine: on the
+# project's sandbox machines, run ../shared/tools/container-runtime.sh as root once first.
+image-test: build
+	bash scripts/image-test.sh $(BUILD_DIR)
 
 # Lays out every C++ file as .clang-format says (clang-format 14); make test checks it.
 format:
