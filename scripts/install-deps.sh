@@ -19,6 +19,9 @@ BUILD_PACKAGES=(
   build-essential cmake pkg-config
   # libraries
   libabsl-dev libprotobuf-dev protobuf-compiler libgrpc++-dev protobuf-compiler-grpc
+  # gRPC's own .proto files: grpc.health.v1, which orientd serves and the clients call, and
+  # grpc.reflection.v1alpha for the reflection test
+  grpc-proto
   # orientd's Prometheus metrics (--metrics_listen)
   prometheus-cpp-dev
 )
@@ -43,6 +46,10 @@ TEST_PACKAGES=(
   clang-tidy-14
   # make bench's outside HTTP/2 load tool, h2load (bench/h2load_unary.py)
   nghttp2-client
+  # make package: dpkg-shlibdeps computes the .deb's Depends (cmake/package.cmake)
+  dpkg-dev
+  # tests/package checks orientd.service with systemd-analyze verify
+  systemd
 )
 
 # The packages owning every shared library build/bin/orientd and build/bin/orient link

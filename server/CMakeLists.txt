@@ -11,6 +11,7 @@ add_library(orient_server_lib
   src/converter_cache.cc
   src/convert_stream_reactor.cc
   src/describe.cc
+  src/health_service.cc
   src/limits.cc
   src/listener_watch.cc
   src/log.cc
@@ -21,6 +22,7 @@ add_library(orient_server_lib
   src/status_mapping.cc
   src/stream_registry.cc
   src/stream_session.cc
+  src/systemd_notify.cc
   src/token_auth.cc
   src/work_queue.cc
 )
