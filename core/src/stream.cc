@@ -45,6 +45,28 @@ class VectorSink final : public OutputSink {
 
 }  // namespace
 
+namespace {
+
+constexpr ResampleMethodInfo kResampleMethods[] = {
+    {ResampleMethod::kSlerp, "slerp", true,
+     "Each grid point interpolated between the two samples that bracket it (slerp; items "
+     "linearly)."},
+    {ResampleMethod::kMean, "mean", false,
+     "Each grid point t_k the chordal L2 mean of the samples in [t_k - P/2, t_k + P/2), "
+     "P = 1/resample_hz (items averaged): decimation without aliasing."},
+};
+
+}  // namespace
+
+absl::Span<const ResampleMethodInfo> ResampleMethods() { return kResampleMethods; }
+
+std::optional<ResampleMethod> ResampleMethodFromName(absl::string_view name) {
+  for (const ResampleMethodInfo& m : kResampleMethods) {
+    if (name == m.name) return m.method;
+  }
+  return std::nullopt;
+}
+
 absl::Status ValidateStreamOptions(const StreamOptions& o) {
   if (!(o.resample_hz >= 0) || o.resample_hz > 1e9) {
     return absl::InvalidArgumentError(

@@ -36,6 +36,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "absl/types/span.h"
 #include "orient/core/continuity.h"
 #include "orient/core/convert.h"
@@ -48,6 +49,16 @@ enum class ResampleMethod : uint8_t {
   kSlerp,  // each grid point interpolated between the two samples that bracket it
   kMean,   // each grid point the mean of the samples in its window (§9)
 };
+
+struct ResampleMethodInfo {
+  ResampleMethod method;
+  const char* name;  // "slerp", "mean": the CLI's --resample_method
+  bool is_default;
+  const char* description;
+};
+// Every method, the default first.
+absl::Span<const ResampleMethodInfo> ResampleMethods();
+std::optional<ResampleMethod> ResampleMethodFromName(absl::string_view name);
 
 struct StreamOptions {
   bool continuous = false;  // continuity.h
