@@ -36,7 +36,8 @@ target_compile_options(orient_core PRIVATE -ffp-contract=off)
 
 # The batch kernels: -O3 for the vectoriser; no errno from sqrt and no trap semantics, so
 # selects and sqrt vectorise. Not -ffast-math: IEEE order, NaN checks and -0 stay exact.
-set_source_files_properties(src/internal/batch.cc src/internal/matrix_avx512.cc PROPERTIES
+set_source_files_properties(src/internal/batch.cc src/internal/matrix_avx512.cc
+  src/internal/record.cc PROPERTIES
   COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")
 
 # White-box access for the tests and benchmarks that hold the kernels to their scalar

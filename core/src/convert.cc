@@ -205,10 +205,7 @@ void Converter::DecodeRecordTiles(const double* in, size_t n, SampleStatus* stat
     const double* rec = in + start * p.in_width;
     SampleStatus* st = status + start;
     if (p.has_orientation) {
-      for (int l = 0; l < m; ++l) {
-        const double* v = rec + l * p.in_width;
-        std::copy(v, v + p.in_orientation, gathered + l * p.in_orientation);
-      }
+      internal::CopyGroups(p.in_orientation, rec, p.in_width, m, gathered, p.in_orientation);
       internal::DecodeTile(c.from_layout, gathered, m, /*unit=*/true, &tile, st);
       if (c.change) internal::ChangeFrameTile(c.change->exact(), m, &tile);
     } else {
@@ -218,16 +215,14 @@ void Converter::DecodeRecordTiles(const double* in, size_t n, SampleStatus* stat
       std::fill(tile.y, tile.y + m, 0.0);
       std::fill(tile.z, tile.z + m, 0.0);
     }
-    for (int l = 0; l < m; ++l) {
-      if (st[l].ok()) internal::CheckItems(p, rec + l * p.in_width + p.in_orientation, &st[l]);
-    }
+    internal::CheckItemsTile(p, rec + p.in_orientation, p.in_width, m, st);
     tile.bad = -1;  // the item checks may have rejected samples: EncodeTile reads the statuses
     sink(tile, start, m);
   }
 }
 
 // Writes m output records: the tile's orientations encoded, and the items at `items` (from's
-// values, `stride` apart) converted by each sample's rotation.
+// values, `stride` apart) converted by each sample's rotation; a bad sample's are NaN.
 void Converter::EncodeRecordTile(const internal::QuatTile& tile, int m, const double* items,
                                  size_t stride, double* out, SampleStatus* st) const {
   const Impl& c = *impl_;
@@ -235,20 +230,13 @@ void Converter::EncodeRecordTile(const internal::QuatTile& tile, int m, const do
   if (p.has_orientation) {
     alignas(64) double encoded[internal::kTile * 9];
     internal::EncodeTile(c.to_layout, tile, m, encoded, st);
-    for (int l = 0; l < m; ++l) {
-      const double* e = encoded + l * p.out_orientation;
-      std::copy(e, e + p.out_orientation, out + l * p.out_width);
-    }
+    internal::CopyGroups(p.out_orientation, encoded, p.out_orientation, m, out, p.out_width);
   }
+  internal::ConvertItemsTile(p, items, stride, tile, m, out + p.out_orientation, p.out_width, st);
   for (int l = 0; l < m; ++l) {
+    if (st[l].ok()) continue;
     double* o = out + l * p.out_width + p.out_orientation;
-    if (!st[l].ok()) {
-      std::fill(o, o + (p.out_width - p.out_orientation), std::numeric_limits<double>::quiet_NaN());
-      continue;
-    }
-    double r[9];
-    if (p.needs_rotation) internal::QuatToMatrix({tile.w[l], tile.x[l], tile.y[l], tile.z[l]}, r);
-    internal::ConvertItems(p, items + l * stride, r, o, &st[l]);
+    std::fill(o, o + (p.out_width - p.out_orientation), std::numeric_limits<double>::quiet_NaN());
   }
 }
 

@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <string>
 
 #include "absl/strings/str_cat.h"
+#include "internal/batch.h"
 #include "internal/codec.h"
 
 namespace orient::internal {
@@ -237,6 +240,8 @@ absl::StatusOr<RecordPlan> MakeRecordPlan(const Spec& from, const Spec& to,
     it.in_offset = fi.offset - p.in_orientation;
     it.out_offset = ti.offset - p.out_orientation;
     p.needs_rotation = p.needs_rotation || it.reexpress != Reexpress::kNone;
+    p.has_covariance =
+        p.has_covariance || f.kind == ItemKind::kCovariance || f.kind == ItemKind::kCovariance6;
     p.items.push_back(it);
   }
   for (size_t i = converted; i < to.items.size(); ++i) {
@@ -292,6 +297,122 @@ void ConvertItems(const RecordPlan& p, const double* in, const double* r, double
       std::copy(a, a + it.dim * it.dim, b);
       st->flags |= SampleStatus::kCovarianceNotProvided;
     } else {
+      ConvertCovariance(it, a, r, b);
+    }
+  }
+}
+
+template <int W>
+void CopyGroupsOf(const double* from, size_t from_stride, int m, double* to, size_t to_stride) {
+  for (int l = 0; l < m; ++l) {
+    for (int k = 0; k < W; ++k) to[l * to_stride + k] = from[l * from_stride + k];
+  }
+}
+
+void CopyGroups(int w, const double* from, size_t from_stride, int m, double* to,
+                size_t to_stride) {
+  switch (w) {
+    case 3:
+      return CopyGroupsOf<3>(from, from_stride, m, to, to_stride);
+    case 4:
+      return CopyGroupsOf<4>(from, from_stride, m, to, to_stride);
+    case 9:
+      return CopyGroupsOf<9>(from, from_stride, m, to, to_stride);
+    default:
+      for (int l = 0; l < m; ++l) {
+        std::copy(from + l * from_stride, from + l * from_stride + w, to + l * to_stride);
+      }
+  }
+}
+
+void CheckItemsTile(const RecordPlan& p, const double* items, size_t stride, int m,
+                    SampleStatus* st) {
+  // One flat pass over the tile's values (its orientations' too, which cost nothing to look
+  // at) tells whether any value is bad. In integers, so that it vectorises: a value is NaN or
+  // infinite when its exponent bits are all set, and adding one unit of exponent to those bits
+  // alone then carries into bit 63.
+  const int count = p.in_width - p.in_orientation;
+  const size_t span = (m - 1) * stride + count;
+  constexpr uint64_t kExponent = 0x7ff0000000000000, kUnit = 0x0010000000000000;
+  uint64_t carry = 0;
+  for (size_t k = 0; k < span; ++k) {
+    uint64_t bits;
+    std::memcpy(&bits, items + k, sizeof bits);
+    carry |= (bits & kExponent) + kUnit;
+  }
+  const bool bad = (carry >> 63) != 0;
+  if (!bad && !p.has_covariance) return;
+  for (int l = 0; l < m; ++l) {
+    if (st[l].ok()) CheckItems(p, items + l * stride, &st[l]);
+  }
+}
+
+namespace {
+
+// An axis change (and re-expression) of one vector item over a tile: the permutation, signs
+// and unit fixed for the loop, R formed from each sample's quaternion when re-expressed.
+void VectorTile(const ItemPlan& it, const double* in, size_t is, const QuatTile& t, int m,
+                double* out, size_t os) {
+  const int p0 = it.perm[0], p1 = it.perm[1], p2 = it.perm[2];
+  const double f0 = it.sign[0] * it.scale, f1 = it.sign[1] * it.scale, f2 = it.sign[2] * it.scale;
+  const double* a = in + it.in_offset;
+  double* b = out + it.out_offset;
+  if (it.reexpress == Reexpress::kNone) {
+    for (int l = 0; l < m; ++l) {
+      const double* v = a + l * is;
+      double* o = b + l * os;
+      const double u0 = f0 * v[p0], u1 = f1 * v[p1], u2 = f2 * v[p2];
+      o[0] = u0, o[1] = u1, o[2] = u2;
+    }
+    return;
+  }
+  const bool to_body = it.reexpress == Reexpress::kToBody;
+  for (int l = 0; l < m; ++l) {
+    const double* v = a + l * is;
+    double* o = b + l * os;
+    const double u0 = f0 * v[p0], u1 = f1 * v[p1], u2 = f2 * v[p2];
+    const double w = t.w[l], x = t.x[l], y = t.y[l], z = t.z[l];
+    // R of a unit quaternion, row-major; Rᵀ for world to body.
+    const double r00 = 1 - 2 * (y * y + z * z), r11 = 1 - 2 * (x * x + z * z);
+    const double r22 = 1 - 2 * (x * x + y * y);
+    const double xy = 2 * x * y, xz = 2 * x * z, yz = 2 * y * z;
+    const double wx = 2 * w * x, wy = 2 * w * y, wz = 2 * w * z;
+    const double r01 = to_body ? xy + wz : xy - wz, r10 = to_body ? xy - wz : xy + wz;
+    const double r02 = to_body ? xz - wy : xz + wy, r20 = to_body ? xz + wy : xz - wy;
+    const double r12 = to_body ? yz + wx : yz - wx, r21 = to_body ? yz - wx : yz + wx;
+    o[0] = r00 * u0 + r01 * u1 + r02 * u2;
+    o[1] = r10 * u0 + r11 * u1 + r12 * u2;
+    o[2] = r20 * u0 + r21 * u1 + r22 * u2;
+  }
+}
+
+}  // namespace
+
+void ConvertItemsTile(const RecordPlan& p, const double* in, size_t in_stride, const QuatTile& t,
+                      int m, double* out, size_t out_stride, SampleStatus* st) {
+  for (const DerivedPlan& d : p.derived) {
+    for (int l = 0; l < m; ++l) {
+      double* b = out + l * out_stride + d.out_offset;
+      b[0] = b[1] = b[2] = std::numeric_limits<double>::quiet_NaN();
+    }
+  }
+  for (const ItemPlan& it : p.items) {
+    if (it.kind == ItemKind::kVector || it.kind == ItemKind::kAngularVelocity) {
+      VectorTile(it, in, in_stride, t, m, out, out_stride);
+      continue;
+    }
+    for (int l = 0; l < m; ++l) {
+      const double* a = in + l * in_stride + it.in_offset;
+      double* b = out + l * out_stride + it.out_offset;
+      if (a[0] == -1) {
+        std::copy(a, a + it.dim * it.dim, b);
+        st[l].flags |= SampleStatus::kCovarianceNotProvided;
+        continue;
+      }
+      double r[9];
+      if (it.reexpress != Reexpress::kNone) {
+        QuatToMatrix({t.w[l], t.x[l], t.y[l], t.z[l]}, r);
+      }
       ConvertCovariance(it, a, r, b);
     }
   }

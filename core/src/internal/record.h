@@ -50,7 +50,10 @@ struct RecordPlan {
   std::vector<ItemPlan> items;
   std::vector<DerivedPlan> derived;  // to's derived items, after the others
   bool needs_rotation = false;       // some item is re-expressed
+  bool has_covariance = false;       // some item is a cov or cov6, checked sample by sample
 };
+
+struct QuatTile;
 
 // True if a spec needs the record path: it has items, or no orientation.
 inline bool IsRecord(const Spec& s) { return !s.has_orientation || !s.items.empty(); }
@@ -76,6 +79,19 @@ void ConvertItems(const RecordPlan& p, const double* in, const double* r, double
 // Writes the derived items of one output record (`out`: its values after the orientation) from
 // the body rate `omega` (to's body axes, rad/s; NaN where not computable) and R.
 void WriteDerived(const RecordPlan& p, const double* omega, const double* r, double* out);
+
+// The tile forms the batch path takes: m ≤ kTile records `stride` values apart (`items` and
+// `out` point at the first record's items). CheckItemsTile checks the good samples' items;
+// ConvertItemsTile writes every sample's items, R from the tile's quaternions (unit, to's
+// frame), without looking at statuses (a bad sample's outputs are overwritten after).
+void CheckItemsTile(const RecordPlan& p, const double* items, size_t stride, int m,
+                    SampleStatus* st);
+void ConvertItemsTile(const RecordPlan& p, const double* in, size_t in_stride, const QuatTile& t,
+                      int m, double* out, size_t out_stride, SampleStatus* st);
+
+// Copies m groups of w values `from_stride` apart to `to_stride` apart (a tile's orientations
+// out of and into its records); w = 3, 4 and 9 are unrolled.
+void CopyGroups(int w, const double* from, size_t from_stride, int m, double* to, size_t to_stride);
 
 // The smallest eigenvalue of a symmetric n×n matrix (n ≤ 6, row-major; its upper triangle is
 // read), by cyclic Jacobi: for messages and tests.
