@@ -118,6 +118,8 @@ void StreamSession::LogStart() const {
       .Add("continuous", stream_options_.continuous)
       .Add("resample_hz", stream_options_.resample_hz)
       .Add("max_gap_ns", stream_options_.max_gap_ns)
+      .Add("resample_method",
+           ResampleMethods()[static_cast<int>(stream_options_.resample_method)].name)
       .Log();
 }
 

@@ -24,3 +24,9 @@ target_link_libraries(batch_test PRIVATE Orient::core_internal)
 orient_core_test(record_spec_test)
 orient_core_test(record_test)
 target_link_libraries(record_test PRIVATE Orient::core_internal)
+# Derived angular velocity and mean resampling (docs/conventions.md §9) against analytic motions
+# and Eigen; white-box for the estimator and the chordal mean (core/src/internal/derive.h).
+orient_core_test(derive_test)
+target_link_libraries(derive_test PRIVATE Orient::core_internal)
+orient_core_test(mean_test)
+target_link_libraries(mean_test PRIVATE Orient::core_internal)

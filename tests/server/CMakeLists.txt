@@ -73,3 +73,10 @@ orient_server_test(record_test)
 target_link_libraries(server_record_test PRIVATE Orient::testing)
 target_compile_definitions(server_record_test PRIVATE
   ORIENT_TEST_EXAMPLE_DATA="${PROJECT_SOURCE_DIR}/client/examples/data")
+# Derived angular velocity and mean resampling (docs/conventions.md §9) over the wire, with two
+# real flights (client/examples/data, tests/data).
+orient_server_test(derive_stream_test)
+target_link_libraries(server_derive_stream_test PRIVATE Orient::testing)
+target_compile_definitions(server_derive_stream_test PRIVATE
+  ORIENT_TEST_EXAMPLE_DATA="${PROJECT_SOURCE_DIR}/client/examples/data"
+  ORIENT_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
