@@ -24,6 +24,7 @@
 #include "bench/plain_kernels.h"
 #include "internal/batch.h"
 #include "orient/core/convert.h"
+#include "orient/core/stream.h"
 
 namespace {
 
@@ -343,6 +344,42 @@ bool PlainKernelsAgree() {
   return ok;
 }
 
+// Streams (docs/conventions.md §9): the same quaternions through a StreamConverter, batch
+// after batch at 100 Hz, plain, with a derived body rate, and resampled. Derivation is held to
+// the plain stream's cost; the mean resampler to a cost per input sample that does not grow
+// with the window (arg: input samples per window).
+void RunStream(benchmark::State& state, const char* to, orient::StreamOptions options) {
+  const orient::Converter c = *orient::Converter::Create("quat", to);
+  orient::StreamConverter stream = *orient::StreamConverter::Create(c, options);
+  const std::vector<double> in = Inputs("quat");
+  std::vector<int64_t> times(kBatch);
+  int64_t t = 1'000'000'000;
+  orient::StreamOutput out;
+  for (auto _ : state) {
+    for (int64_t& ti : times) ti = t += 10'000'000;  // 100 Hz
+    benchmark::DoNotOptimize(stream.Process(in, times, &out));
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * kBatch);
+}
+void BM_Stream_Plain(benchmark::State& s) { RunStream(s, "quat", {}); }
+void BM_Stream_Derived(benchmark::State& s) { RunStream(s, "quat+angvel:body:derived", {}); }
+void BM_Stream_DerivedWorldDeg(benchmark::State& s) {
+  RunStream(s, "ypr:deg+angvel:world:derived:deg", {});
+}
+void BM_Stream_PlainYprDeg(benchmark::State& s) { RunStream(s, "ypr:deg", {}); }
+void BM_Stream_Slerp(benchmark::State& s) {
+  orient::StreamOptions o;
+  o.resample_hz = 100.0 / static_cast<double>(s.range(0));
+  RunStream(s, "quat", o);
+}
+void BM_Stream_Mean(benchmark::State& s) {
+  orient::StreamOptions o;
+  o.resample_hz = 100.0 / static_cast<double>(s.range(0));
+  o.resample_method = orient::ResampleMethod::kMean;
+  RunStream(s, "quat", o);
+}
+
 BENCHMARK(BM_Orient_QuatToEulerZYX);
 BENCHMARK(BM_Eigen_QuatToEulerZYX);
 BENCHMARK(BM_Plain_QuatToEulerZYX);
@@ -366,6 +403,12 @@ BENCHMARK(BM_Plain_VecBodyToWorld);
 BENCHMARK(BM_Orient_VecNedToRos);
 BENCHMARK(BM_Orient_VecIdentity);
 BENCHMARK(BM_Memcpy_Vec);
+BENCHMARK(BM_Stream_Plain);
+BENCHMARK(BM_Stream_Derived);
+BENCHMARK(BM_Stream_PlainYprDeg);
+BENCHMARK(BM_Stream_DerivedWorldDeg);
+BENCHMARK(BM_Stream_Slerp)->Arg(10)->Arg(100);
+BENCHMARK(BM_Stream_Mean)->Arg(10)->Arg(100);
 BENCHMARK(BM_Orient_QuatToEuler)->ArgsProduct({benchmark::CreateDenseRange(0, 11, 1), {1, 0}});
 
 }  // namespace

@@ -475,10 +475,16 @@ int64_t StreamConverter::WindowStart(int64_t k) const {
 }
 
 int64_t StreamConverter::WindowOf(int64_t t) const {
+  // Most samples fall in the window of the one before: its bounds are kept.
+  if (has_window_bounds_ && t >= window_lo_ && t < window_hi_) return window_bounds_k_;
   int64_t k =
       static_cast<int64_t>(std::llround(static_cast<long double>(t) * options_.resample_hz / 1e9L));
   while (t >= WindowStart(k + 1)) ++k;
   while (t < WindowStart(k)) --k;
+  window_bounds_k_ = k;
+  window_lo_ = WindowStart(k);
+  window_hi_ = WindowStart(k + 1);
+  has_window_bounds_ = true;
   return k;
 }
 

@@ -139,6 +139,11 @@ void StreamSession::AddTo(LogEvent* event) const {
   event->Add("gimbal_locked", s.gimbal_locked)
       .Add("gaps", s.gaps)
       .Add("skipped_grid_points", s.skipped_grid_points);
+  if (s.covariances_not_provided > 0) {
+    event->Add("covariances_not_provided", s.covariances_not_provided);
+  }
+  if (s.derived_one_sided > 0) event->Add("derived_one_sided", s.derived_one_sided);
+  if (s.derived_unavailable > 0) event->Add("derived_unavailable", s.derived_unavailable);
 }
 
 }  // namespace orient::server

@@ -35,3 +35,5 @@ orient_client_test(csv_test)
 orient_client_test(time_column_test)
 # Records (docs/conventions.md §8) through the CLI: columns, headers, bad items, describe.
 orient_client_test(record_cli_test)
+# Derived items and mean resampling (docs/conventions.md §9) through the CLI.
+orient_client_test(derive_cli_test)

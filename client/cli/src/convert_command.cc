@@ -108,9 +108,15 @@ class BatchQueue {
 // stream's sending side.
 class Feeder {
  public:
-  Feeder(const ConvertOptions& options, const RowFormat& format, LineReader* lines,
+  // `timestamps`: every sample carries its row's time (SendsTimestamps, or a derived item).
+  Feeder(const ConvertOptions& options, const RowFormat& format, bool timestamps, LineReader* lines,
          client::ConvertStream* stream, BatchQueue* queue)
-      : options_(options), format_(format), lines_(lines), stream_(stream), queue_(queue) {}
+      : options_(options),
+        format_(format),
+        lines_(lines),
+        stream_(stream),
+        queue_(queue),
+        timestamps_(timestamps) {}
 
   // Feeds `first` (a data line already read, if any), then the rest of the input; then
   // half-closes the stream.
@@ -189,7 +195,7 @@ class Feeder {
   LineReader* lines_;
   client::ConvertStream* stream_;
   BatchQueue* queue_;
-  const bool timestamps_ = SendsTimestamps(options_);
+  const bool timestamps_;
   Batch batch_;
   std::vector<double> values_;
   std::vector<int64_t> times_;
@@ -213,7 +219,8 @@ std::string LineList(const std::vector<int64_t>& lines, int64_t total) {
 }
 
 // "samples_in=… samples_out=… errors=… (timestamp_out_of_order=2) gimbal_locked=… gaps=…",
-// then "covariances_not_provided=…" when a record's covariances came as "not provided".
+// then "covariances_not_provided=…" when a record's covariances came as "not provided", and
+// "derived_one_sided=… derived_unavailable=…" when any derived output was (§9).
 std::string SummaryLine(const v1::StreamSummary& s) {
   std::string kinds;
   for (const v1::SampleErrorCount& c : s.errors_by_code()) {
@@ -228,7 +235,11 @@ std::string SummaryLine(const v1::StreamSummary& s) {
       " gaps=", s.gaps(), " skipped_grid_points=", s.skipped_grid_points(),
       s.covariances_not_provided() == 0
           ? ""
-          : absl::StrCat(" covariances_not_provided=", s.covariances_not_provided()));
+          : absl::StrCat(" covariances_not_provided=", s.covariances_not_provided()),
+      s.derived_one_sided() == 0 ? "" : absl::StrCat(" derived_one_sided=", s.derived_one_sided()),
+      s.derived_unavailable() == 0
+          ? ""
+          : absl::StrCat(" derived_unavailable=", s.derived_unavailable()));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -246,10 +257,13 @@ absl::StatusOr<v1::ConvertStreamResponse> Handshake(client::ConvertStream* strea
   first.mutable_to()->set_text(options.to);
   if (!options.source_id.empty()) first.set_source_id(options.source_id);
   // Any option given goes out as given: the server, not the CLI, judges its range.
-  if (options.continuous || options.resample_hz != 0 || options.max_gap_ns != 0) {
+  const bool mean = options.resample_method == ResampleMethod::kMean;
+  if (options.continuous || options.resample_hz != 0 || options.max_gap_ns != 0 || mean) {
     first.mutable_options()->set_continuous(options.continuous);
     first.mutable_options()->set_resample_hz(options.resample_hz);
     first.mutable_options()->set_max_gap_ns(options.max_gap_ns);
+    first.mutable_options()->set_resample_method(mean ? v1::RESAMPLE_METHOD_MEAN
+                                                      : v1::RESAMPLE_METHOD_SLERP);
   }
   (void)stream->Send(std::move(first));  // a failure shows in Read
   v1::ConvertStreamResponse response;
@@ -342,14 +356,19 @@ struct Tally {
 };
 
 // Matches each response to the batch it answers, in order: reports the batch's bad rows,
-// writes its good rows (resampling: the grid rows it completed) and notes its gaps. After a
-// bad row with OnError::kFail it has stopped and writes nothing more. Reading thread only.
+// writes its good rows (resampling: the grid rows it completed; derived: the rows it
+// answered, which lag the input by one) and notes its gaps. After a bad row with
+// OnError::kFail it has stopped: it writes nothing more, except — in a stream that holds
+// outputs back — the rows before the bad one that are answered later. Reading thread only.
 class ResponseWriter {
  public:
   ResponseWriter(const ConvertOptions& options, const v1::ConvertStreamResponse& handshake,
                  CsvWriter* csv, std::ostream& err)
       : options_(options),
         width_(static_cast<int>(handshake.conversion().output_width())),
+        derived_(client::DerivesItems(handshake.conversion()) && !resampling_),
+        holds_back_(client::DerivesItems(handshake.conversion()) ||
+                    options.resample_method == ResampleMethod::kMean),
         csv_(csv),
         err_(err),
         progress_(options.progress == Progress::kAlways ||
@@ -358,13 +377,15 @@ class ResponseWriter {
     tally_.summary = handshake.summary();
   }
 
-  // Writes what `response` says about `batch`. Error (kDataLoss) if it holds fewer samples
-  // than the batch sent.
-  absl::Status Take(const v1::ConvertStreamResponse& response, const Batch& batch) {
+  // Writes what `response` says about `batch` (none: the end-of-stream response). Error
+  // (kDataLoss) if it holds fewer samples than the batch sent, or outputs of rows never sent.
+  absl::Status Take(const v1::ConvertStreamResponse& response, const Batch* batch) {
+    if (stopped_ && !holds_back_) return absl::OkStatus();  // drained unwritten
     tally_.summary = response.summary();
-    NoteGaps(response);
-    ORIENT_RETURN_IF_ERROR(WriteRows(response.result(), batch));
+    if (!stopped_) NoteGaps(response);
+    if (batch != nullptr && !stopped_) ORIENT_RETURN_IF_ERROR(WriteRows(response.result(), *batch));
     if (resampling_) WriteGridRows(response.result());
+    if (derived_) ORIENT_RETURN_IF_ERROR(WriteDerivedRows(response.result()));
     progress_.Update(tally_.written);
     return absl::OkStatus();
   }
@@ -381,6 +402,14 @@ class ResponseWriter {
   const Tally& tally() const { return tally_; }
 
  private:
+  // A row sent in a derived stream, waiting for its output.
+  struct Awaited {
+    int64_t line;
+    std::string time;
+    int64_t time_ns;
+    bool bad;  // rejected by the server (already reported): its NaN output is not written
+  };
+
   void NoteGaps(const v1::ConvertStreamResponse& response) {
     for (const v1::StreamGap& g : response.gaps()) {
       if (tally_.gaps++ >= kNotedGaps) continue;  // counted for "N more gaps", not noted
@@ -410,19 +439,25 @@ class ResponseWriter {
         if (i >= static_cast<int>(result.sample_count())) {
           return absl::DataLossError("a response holds fewer samples than its batch");
         }
-        if (error_of_[i] >= 0) {
+        const bool bad = error_of_[i] >= 0;
+        if (derived_) awaited_.push_back(Awaited{row.line, row.time, row.time_ns, bad});
+        if (bad) {
           ReportBad(row.line, result.errors(error_of_[i]).message());
         } else if (resampling_) {
           last_good_ns_ = row.time_ns;
           continue;  // its grid rows are written by WriteGridRows
         } else {
-          if (has_flags && result.gimbal_lock(i)) CountGimbal(row.line);
-          WriteValues(row.time, result, i);
+          // Derived: written by WriteDerivedRows once answered.
+          if (!derived_) {
+            if (has_flags && result.gimbal_lock(i)) CountGimbal(row.line);
+            WriteValues(row.time, result, i);
+          }
           continue;
         }
       }
       if (options_.on_error == OnError::kFail) {
         stopped_ = true;
+        stop_line_ = row.line;
         break;
       }
     }
@@ -440,6 +475,31 @@ class ResponseWriter {
       WriteValues(options_.time_column ? FormatTime(result.timestamps_ns(j), unit_) : "", result,
                   j);
     }
+  }
+
+  // The rows this response answered in a derived stream: the oldest rows sent, in order. A
+  // row the server rejected is not written; after a stop, neither is any row from the bad
+  // one on (those past it in its batch were sent, so their outputs still come).
+  absl::Status WriteDerivedRows(const v1::BatchResult& result) {
+    const int outputs = static_cast<int>(result.output_count());
+    const bool flags = result.gimbal_lock_size() == outputs && outputs > 0;
+    for (int j = 0; j < outputs; ++j) {
+      if (awaited_.empty()) {
+        if (stopped_) return absl::OkStatus();  // rows after the bad one, not recorded
+        return absl::DataLossError("a response holds outputs of rows that were never sent");
+      }
+      const Awaited row = std::move(awaited_.front());
+      awaited_.pop_front();
+      if (result.timestamps_ns(j) != row.time_ns) {
+        return absl::DataLossError(absl::StrCat("the output for line ", row.line,
+                                                " carries the time ", result.timestamps_ns(j),
+                                                " ns, not its own ", row.time_ns, " ns"));
+      }
+      if (row.bad || (stopped_ && row.line >= stop_line_)) continue;
+      if (flags && result.gimbal_lock(j)) CountGimbal(row.line);
+      WriteValues(row.time, result, j);
+    }
+    return absl::OkStatus();
   }
 
   void WriteValues(absl::string_view time, const v1::BatchResult& result, int output) {
@@ -463,13 +523,17 @@ class ResponseWriter {
   const ConvertOptions& options_;
   const int width_;  // output values per row
   const bool resampling_ = options_.resample_hz > 0;
+  const bool derived_;     // outputs one behind their rows (a derived item, not resampling)
+  const bool holds_back_;  // derived, or mean windows: answered after their request
   const TimeUnit unit_ = options_.time_unit.value_or(TimeUnit::kNanoseconds);
   CsvWriter* const csv_;
   std::ostream& err_;
   ProgressLine progress_;
   Tally tally_;
-  std::vector<int> error_of_;  // per sample of a batch: its index in errors, or -1
+  std::vector<int> error_of_;    // per sample of a batch: its index in errors, or -1
+  std::deque<Awaited> awaited_;  // derived: the rows sent and not yet answered, in order
   int64_t last_good_ns_ = std::numeric_limits<int64_t>::min();  // resampling: of the last good row
+  int64_t stop_line_ = 0;                                       // the bad row stopped at
   bool stopped_ = false;
 };
 
@@ -481,20 +545,23 @@ struct Outcome {
 };
 
 // Reads every response and gives it, with the batch it answers, to `writer`, until the stream
-// ends. Returns the stream's error, or the writer's.
+// ends; the end-of-stream response (end_of_stream, after every batch was answered) goes with
+// no batch. Returns the stream's error, or the writer's.
 absl::Status ReadResponses(client::ConvertStream* stream, BatchQueue* queue,
                            ResponseWriter* writer) {
   v1::ConvertStreamResponse response;
   while (true) {
     ORIENT_ASSIGN_OR_RETURN(const bool more, stream->Read(&response));
     if (!more) return absl::OkStatus();
-    std::optional<Batch> batch = queue->Pop();
-    if (!batch) {
-      stream->Cancel();
-      return absl::InternalError("a response arrived for a batch that was never recorded");
+    std::optional<Batch> batch;
+    if (!response.end_of_stream()) {
+      batch = queue->Pop();
+      if (!batch) {
+        stream->Cancel();
+        return absl::InternalError("a response arrived for a batch that was never recorded");
+      }
     }
-    if (writer->stopped()) continue;  // stopped at a bad row: drain the rest unwritten
-    absl::Status written = writer->Take(response, *batch);
+    absl::Status written = writer->Take(response, batch ? &*batch : nullptr);
     if (writer->stopped()) queue->Stop();  // the feeder sends nothing more
     if (!written.ok()) {
       stream->Cancel();
@@ -505,13 +572,13 @@ absl::Status ReadResponses(client::ConvertStream* stream, BatchQueue* queue,
 
 // Rows out on a feeder thread, answers in on this one, until the stream ends.
 Outcome Exchange(client::ConvertStream* stream, const ConvertOptions& options,
-                 const RowFormat& format, std::istream& in, LineReader* lines,
+                 const RowFormat& format, bool timestamps, std::istream& in, LineReader* lines,
                  std::optional<NumberedLine> first_data, ResponseWriter* writer) {
   // The input must not be tied to an output (std::cin is tied to std::cout): each read would
   // flush that output from the feeder thread while this one writes to it.
   std::ostream* const tied = in.tie(nullptr);
   BatchQueue queue(options.max_in_flight);
-  Feeder feeder(options, format, lines, stream, &queue);
+  Feeder feeder(options, format, timestamps, lines, stream, &queue);
   std::thread feeder_thread([&feeder, &first_data] { feeder.Run(std::move(first_data)); });
   Outcome outcome;
   outcome.status = ReadResponses(stream, &queue, writer);
@@ -578,13 +645,22 @@ int RunConvert(const client::OrientClient& client, const ConvertOptions& options
     return handshake.status().code() == absl::StatusCode::kInvalidArgument ? kExitUsage
                                                                            : kExitFailure;
   }
+  // A derived item's rates come from the rows' times (docs/conventions.md §9).
+  const bool derives = client::DerivesItems(handshake->conversion());
+  if (derives && !options.time_column) {
+    err << kCmd << ": --to='" << options.to
+        << "' derives an item from the rows' times: it needs --time_column (the first field of "
+           "each row is its time; --time_unit, default ns)\n";
+    return kExitUsage;
+  }
   LineReader lines(&in);
   CsvWriter csv(&out);
   std::optional<NumberedLine> first_data =
       TakeHeader(&lines, options, handshake->conversion(), &csv);
   ResponseWriter writer(options, *handshake, &csv, err);
-  Outcome outcome = Exchange(stream.get(), options, InputFormat(handshake->conversion(), options),
-                             in, &lines, std::move(first_data), &writer);
+  Outcome outcome =
+      Exchange(stream.get(), options, InputFormat(handshake->conversion(), options),
+               SendsTimestamps(options) || derives, in, &lines, std::move(first_data), &writer);
   outcome.output_ok = writer.Finish();
   return Report(options, writer.tally(), outcome, err);
 }

@@ -103,6 +103,16 @@ void AppendOptionsAndUnits(const v1::DescribeResponse& d, std::string* s) {
   }
 }
 
+// The resampling methods (docs/conventions.md §9), as --resample_method takes them.
+void AppendResampleMethods(const v1::DescribeResponse& d, std::string* s) {
+  if (d.resample_methods().empty()) return;
+  absl::StrAppend(s, "\nResampling methods (--resample_method, with --resample_hz)\n");
+  for (const v1::ResampleMethodInfo& m : d.resample_methods()) {
+    absl::StrAppend(s, "  ", m.name(), m.is_default() ? " (default)" : "", "\n");
+    if (!m.description().empty()) AppendWrapped(s, m.description(), 13, kWidth);
+  }
+}
+
 void AppendFrames(const v1::DescribeResponse& d, std::string* s) {
   if (!d.frame_letters().empty()) {
     std::vector<std::string> both, world;
@@ -171,6 +181,7 @@ std::string FormatDescribe(const v1::DescribeResponse& d) {
   AppendItemKinds(d, &s);
   AppendSequences(d, &s);
   AppendOptionsAndUnits(d, &s);
+  AppendResampleMethods(d, &s);
   AppendFrames(d, &s);
   AppendLimits(d, &s);
   return s;

@@ -64,6 +64,10 @@ ABSL_FLAG(bool, continuous, false,
 ABSL_FLAG(double, resample_hz, 0,
           "resample at exactly F Hz onto the grid t_k = round(k*1e9/F) ns by slerp (needs "
           "--time_column); the output rows are the grid rows, each led by its time");
+ABSL_FLAG(std::string, resample_method, "slerp",
+          "how --resample_hz makes each grid row: slerp (interpolated between the two rows "
+          "around it) or mean (the mean of the rows within half a period of it; needs "
+          "--resample_hz)");
 ABSL_FLAG(double, max_gap, 0,
           "a step between rows longer than SECONDS is reported as a gap and never resampled "
           "across (needs --time_column; 0: no limit)");
@@ -120,12 +124,15 @@ const std::vector<Subcommand>& Subcommands() {
        "were bad; 2 a usage error or a bad spec; 3 the server or the connection failed (also\n"
        "when a batch sent did not come back).\n\n"
        "Streams: --continuous removes sign flips and 360-degree wraps; --resample_hz=F writes\n"
-       "one row per grid time instead of one per input row; --max_gap=SECONDS reports gaps.\n"
+       "one row per grid time instead of one per input row (--resample_method=mean: each the\n"
+       "mean of its window); --max_gap=SECONDS reports gaps. A derived item in --to\n"
+       "(angvel:body:derived) is computed from the rows' times and orientations; its rows come\n"
+       "one behind the input and the last at its end.\n"
        "Times (--time_column) must then increase; a row whose time does not is a bad row. The\n"
        "stream's summary (samples in/out, errors by kind, gimbal-locked, gaps) ends stderr.",
        {"server", "lb", "from", "to", "input", "output", "time_column", "time_unit", "continuous",
-        "resample_hz", "max_gap", "header", "on_error", "batch_size", "stream_timeout", "source_id",
-        "progress", TLS_AND_TOKEN_FLAGS},
+        "resample_hz", "resample_method", "max_gap", "header", "on_error", "batch_size",
+        "stream_timeout", "source_id", "progress", TLS_AND_TOKEN_FLAGS},
        "  # PX4 attitude (NED/FRD, w x y z) to ROS roll/pitch/yaw in degrees:\n"
        "  orient convert --from=quat@ned --to=rpy:deg@ros --time_column < attitude.csv\n"
        "  # Unity quaternions (x y z w) to ROS quaternions, skipping bad rows:\n"
@@ -134,6 +141,11 @@ const std::vector<Subcommand>& Subcommands() {
        "  # PX4 attitude (microsecond times) at exactly 100 Hz, continuous yaw:\n"
        "  orient convert --from=quat@ned --to=ypr:deg@ros --time_column --time_unit=us \\\n"
        "      --resample_hz=100 --continuous --max_gap=0.5 < attitude.csv\n"
+       "  # Mocap at 120 Hz averaged down to 5 Hz, and body rates derived from it in deg/s:\n"
+       "  orient convert --from=quat --to=quat --time_column --resample_hz=5 \\\n"
+       "      --resample_method=mean < mocap.csv\n"
+       "  orient convert --from=quat --to='ypr:deg+angvel:body:derived:deg' --time_column \\\n"
+       "      --time_unit=ns < mocap.csv\n"
        "  # One sample from the shell:\n"
        "  echo 90,0,0 | orient convert --from=ypr:deg --to=quat"},
       {"describe",
@@ -300,6 +312,8 @@ absl::StatusOr<E> Choose(absl::string_view flag, const std::string& text,
 constexpr Choice<HeaderMode> kHeaderModes[] = {
     {"auto", HeaderMode::kAuto}, {"yes", HeaderMode::kYes}, {"no", HeaderMode::kNo}};
 constexpr Choice<OnError> kOnErrors[] = {{"fail", OnError::kFail}, {"skip", OnError::kSkip}};
+constexpr Choice<ResampleMethod> kResampleMethods[] = {{"slerp", ResampleMethod::kSlerp},
+                                                       {"mean", ResampleMethod::kMean}};
 constexpr Choice<Progress> kProgressModes[] = {
     {"auto", Progress::kAuto}, {"always", Progress::kAlways}, {"never", Progress::kNever}};
 
@@ -344,6 +358,10 @@ absl::StatusOr<ConvertOptions> ConvertFlags() {
   ORIENT_ASSIGN_OR_RETURN(options.time_unit, TimeUnitFlag());
   options.continuous = absl::GetFlag(FLAGS_continuous);
   options.resample_hz = absl::GetFlag(FLAGS_resample_hz);
+  // mean without --resample_hz is the server's to refuse, like every other option's range.
+  ORIENT_ASSIGN_OR_RETURN(
+      options.resample_method,
+      Choose("resample_method", absl::GetFlag(FLAGS_resample_method), kResampleMethods));
   ORIENT_ASSIGN_OR_RETURN(options.max_gap_ns, MaxGapFlag());
   // A CSV layout rule: the stream's times come from the time column.
   if (!options.time_column &&

@@ -162,13 +162,15 @@ def output_count(result: convert_pb2.BatchResult) -> int:
 
 
 def result_arrays(
-    result: convert_pb2.BatchResult, m: int, packed: Optional[Any] = None
+    result: convert_pb2.BatchResult, m: int, packed: Optional[Any] = None,
+    outputs: Optional[int] = None,
 ) -> Tuple[np.ndarray, np.ndarray]:
     """Returns the result's values as an (M, m) array (NaN rows for rejected samples) and its
     M gimbal-lock flags (all False when the output is not Euler angles). ``packed``: the
     result's packed fields from parse_stream_response or parse_convert_response, if the
-    caller has them."""
-    n = output_count(result)
+    caller has them. ``outputs``: M, when the caller knows it (a stream that resamples or
+    derives, where 0 outputs means none); else :func:`output_count`."""
+    n = output_count(result) if outputs is None else outputs
     if packed is None:
         packed = _BatchResultPacked.FromString(result.SerializeToString())
     # A packed field may come in several chunks, of which a bytes field keeps the last: the
@@ -191,6 +193,30 @@ def result_timestamps(result: convert_pb2.BatchResult) -> Optional[np.ndarray]:
     if len(result.timestamps_ns):
         return np.array(result.timestamps_ns, dtype=np.int64)
     return None
+
+
+# DerivedStatus by wire number: the enum's names without the prefix, lowercase.
+_DERIVED_STATUS_NAMES = {
+    v.number: v.name[len("DERIVED_STATUS_"):].lower()
+    for v in convert_pb2.DESCRIPTOR.enum_types_by_name["DerivedStatus"].values
+}
+
+
+def derived_status(result: convert_pb2.BatchResult) -> np.ndarray:
+    """Returns the result's per-output DerivedStatus names ("centred", "one_sided",
+    "unavailable"; a number newer than these stubs as its digits) as a numpy str array."""
+    codes = result.derived_status
+    return np.array(
+        [_DERIVED_STATUS_NAMES.get(c, str(c)) for c in codes], dtype="<U11"
+    )
+
+
+def derives_items(to_spec: str) -> bool:
+    """True if a canonical ``to`` spec (the server's ConversionInfo.to) has a derived item,
+    e.g. ``"quat+angvel:body:derived"``: its outputs come one sample behind
+    (docs/conventions.md §9)."""
+    items = to_spec.split("@", 1)[0].split("+")[1:]
+    return any("derived" in item.split(":") for item in items)
 
 
 def sample_errors(result: convert_pb2.BatchResult, offset: int = 0) -> List[SampleError]:
@@ -225,16 +251,32 @@ def summary(response: convert_pb2.ConvertStreamResponse) -> Optional[StreamSumma
         gaps=s.gaps,
         skipped_grid_points=s.skipped_grid_points,
         covariances_not_provided=s.covariances_not_provided,
+        derived_one_sided=s.derived_one_sided,
+        derived_unavailable=s.derived_unavailable,
     )
+
+
+#: Client.stream's resample_method values, by their wire enum.
+RESAMPLE_METHODS = {
+    "slerp": convert_pb2.RESAMPLE_METHOD_SLERP,
+    "mean": convert_pb2.RESAMPLE_METHOD_MEAN,
+}
 
 
 def stream_options(
     continuous: bool, resample_hz: Optional[float], max_gap_s: Optional[float],
-    max_gap_ns: Optional[int],
+    max_gap_ns: Optional[int], resample_method: str = "slerp",
 ) -> Optional[convert_pb2.StreamOptions]:
     """Returns the wire StreamOptions for Client.stream's keywords, or None when all are off.
-    Raises InvalidArgumentError for both max_gap_s and max_gap_ns, or a non-integer
-    max_gap_ns."""
+    Raises InvalidArgumentError for both max_gap_s and max_gap_ns, a non-integer max_gap_ns,
+    or a resample_method other than "slerp" and "mean" ("mean" without resample_hz is the
+    server's to refuse)."""
+    method = RESAMPLE_METHODS.get(resample_method) if isinstance(resample_method, str) else None
+    if method is None:
+        raise invalid_argument(
+            f"resample_method={resample_method!r} is not one of "
+            + ", ".join(map(repr, RESAMPLE_METHODS))
+        )
     if max_gap_s is not None and max_gap_ns is not None:
         raise invalid_argument("max_gap_s and max_gap_ns: give one or the other")
     gap = 0
@@ -246,10 +288,12 @@ def stream_options(
         gap = int(round(float(max_gap_s) * 1e9))
         if max_gap_s < 0:
             gap = min(gap, -1)  # the server names the negative value
-    if not continuous and not resample_hz and gap == 0:
+    mean = method == convert_pb2.RESAMPLE_METHOD_MEAN
+    if not continuous and not resample_hz and gap == 0 and not mean:
         return None
     return convert_pb2.StreamOptions(
-        continuous=bool(continuous), resample_hz=float(resample_hz or 0), max_gap_ns=gap
+        continuous=bool(continuous), resample_hz=float(resample_hz or 0), max_gap_ns=gap,
+        resample_method=method,
     )
 
 

@@ -359,6 +359,7 @@ class Client:
         resample_hz: Optional[float] = None,
         max_gap_s: Optional[float] = None,
         max_gap_ns: Optional[int] = None,
+        resample_method: str = "slerp",
     ) -> Iterator[StreamResult]:
         """Converts a stream of batches over one bidirectional ConvertStream call.
 
@@ -386,9 +387,26 @@ class Client:
           point. Needs ``timestamps_ns`` on every batch. Each result then holds the grid
           outputs its batch completed (``values``/``timestamps_ns``, any number of rows), while
           ``errors`` index the batch's input samples.
+        - ``resample_method`` (docs/conventions.md §9): ``"slerp"`` (the default, as above)
+          or ``"mean"``: each grid point t_k is the chordal L2 mean of the samples in
+          [t_k − P/2, t_k + P/2), P = 1/resample_hz (decimation without aliasing; a record's
+          items averaged entry-wise). A window is answered once a later sample arrives, the
+          last one in the end-of-stream result. Any other value raises
+          :class:`InvalidArgumentError` here; ``"mean"`` without ``resample_hz`` is the
+          server's INVALID_ARGUMENT.
         - ``max_gap_s`` (seconds) or ``max_gap_ns`` (integer nanoseconds), not both: a step
           between good samples longer than this is reported in ``StreamResult.gaps`` and never
           resampled across.
+
+        Derived items (docs/conventions.md §9): ``to_spec`` may end with
+        ``angvel:body:derived`` or ``angvel:world:derived`` (``:deg`` for deg/s), e.g.
+        ``"quat+angvel:body:derived"``: the angular velocity computed from the stream's own
+        orientations and ``timestamps_ns`` (needed on every batch), which the ``from`` spec
+        does not list. Each sample is answered when the next one arrives, so a result holds the
+        outputs of the samples before (``values``, ``timestamps_ns`` and
+        ``derived_status``, any number of rows); the last sample comes in one more result after
+        the last batch, ``end_of_stream`` True. Bad samples are answered too, as NaN rows in
+        order. :meth:`convert` refuses a derived spec (a batch alone has no neighbours).
 
         Resampling interpolates a record's items linearly between the same two input samples
         and converts them with the slerped orientation; ``continuous`` applies to the
@@ -397,17 +415,21 @@ class Client:
         Timestamps must increase strictly over the stream: a sample whose timestamp is not after
         the previous good one gets a ``SAMPLE_ERROR_CODE_TIMESTAMP_OUT_OF_ORDER`` error and the
         stream goes on. Every result carries ``summary``, the stream's running totals (samples
-        in and out, errors by code, gimbal-locked outputs, gaps, covariances "not provided");
-        the last one's is the stream's.
+        in and out, errors by code, gimbal-locked outputs, gaps, covariances "not provided",
+        derived outputs one-sided or unavailable); the last one's is the stream's.
 
         Nothing is lost silently: every result is checked to answer its batch, by sequence
-        number, in order, with one row per sample; a stream that ends early or answers out of
+        number, in order, with one row per sample (a derived stream: one per sample over the
+        stream, the end-of-stream result included); a stream that ends early or answers out of
         order raises :class:`DataLossError`. A bad spec raises :class:`InvalidArgumentError`
         (the stream ends there); leaving the loop early cancels the stream.
         """
         self._check_open()
-        options = _wire.stream_options(continuous, resample_hz, max_gap_s, max_gap_ns)
+        options = _wire.stream_options(
+            continuous, resample_hz, max_gap_s, max_gap_ns, resample_method
+        )
         resampling = bool(resample_hz)
+        mean = resample_method == "mean"
         pending: Deque[Tuple[int, int, int, bool]] = collections.deque()
         failure: List[BaseException] = []
 
@@ -448,51 +470,40 @@ class Client:
 
         call = self._convert_stream(requests(), timeout=timeout, metadata=self._metadata)
         finished = False
+        track = _OutputTracker(resampling, mean)
         try:
             info = None
             items: List[RecordItem] = []
             for response, packed in _rpc_errors_raised(call):
-                expected = pending.popleft() if pending else None
-                if expected is None or response.sequence != expected[0]:
-                    raise DataLossError(
-                        grpc.StatusCode.DATA_LOSS,
-                        f"ConvertStream: got the answer to batch {response.sequence}, "
-                        + (
-                            f"but batch {expected[0]} is next and got none"
-                            if expected
-                            else "but every batch sent was already answered"
-                        ),
-                    )
-                sequence, n, k, sets_spec = expected
-                conversion = None
-                if response.HasField("conversion"):
-                    info = response.conversion
-                    conversion = _wire.conversion_info(info)
-                    items = conversion.output_items
-                elif sets_spec or info is None:
-                    raise InternalError(
-                        grpc.StatusCode.INTERNAL,
-                        f"ConvertStream: the answer to batch {sequence} has no ConversionInfo "
-                        "although the batch set the specs",
-                    )
-                if n and k != info.input_width:
-                    raise invalid_argument(
-                        f"batch {sequence} has {k} columns, but spec "
-                        f"'{getattr(info, 'from')}' takes {info.input_width} "
-                        f"({' '.join(info.input_value_names)})"
-                    )
+                if response.end_of_stream:
+                    sequence, n = track.end(response, pending), 0
+                    conversion = None
+                else:
+                    sequence, n, k, sets_spec = track.next(response, pending)
+                    conversion = None
+                    if response.HasField("conversion"):
+                        info = response.conversion
+                        conversion = _wire.conversion_info(info)
+                        items = conversion.output_items
+                        track.derives = _wire.derives_items(info.to)
+                    elif sets_spec or info is None:
+                        raise InternalError(
+                            grpc.StatusCode.INTERNAL,
+                            f"ConvertStream: the answer to batch {sequence} has no "
+                            "ConversionInfo although the batch set the specs",
+                        )
+                    if n and k != info.input_width:
+                        raise invalid_argument(
+                            f"batch {sequence} has {k} columns, but spec "
+                            f"'{getattr(info, 'from')}' takes {info.input_width} "
+                            f"({' '.join(info.input_value_names)})"
+                        )
+                assert info is not None  # the end-of-stream answer comes after the first
                 result = response.result
-                outputs = _wire.output_count(result)
-                if result.sample_count != n or (not resampling and outputs != n) or len(
-                    result.values
-                ) != outputs * info.output_width:
-                    raise DataLossError(
-                        grpc.StatusCode.DATA_LOSS,
-                        f"ConvertStream: the answer to batch {sequence} holds "
-                        f"{result.sample_count} samples ({len(result.values)} values) for {n} "
-                        "sent",
-                    )
-                values, gimbal_lock = _wire.result_arrays(result, info.output_width, packed)
+                outputs = track.outputs(sequence, n, result, info.output_width)
+                values, gimbal_lock = _wire.result_arrays(
+                    result, info.output_width, packed, outputs
+                )
                 yield StreamResult(
                     sequence=sequence,
                     values=values,
@@ -505,6 +516,8 @@ class Client:
                     gaps=_wire.gaps(response),
                     summary=_wire.summary(response),
                     output_items=items,
+                    derived_status=_wire.derived_status(result) if track.derives else None,
+                    end_of_stream=response.end_of_stream,
                 )
             finished = True
         finally:
@@ -519,6 +532,12 @@ class Client:
                 f"ConvertStream: the stream ended with batches {unanswered[0][0]} to "
                 f"{unanswered[-1][0]} ({sum(p[1] for p in unanswered)} samples) unanswered",
             )
+        if track.owed:
+            raise DataLossError(
+                grpc.StatusCode.DATA_LOSS,
+                f"ConvertStream: the stream ended owing the outputs of its last {track.owed} "
+                "samples (a derived item answers each sample one behind, the last at the end)",
+            )
 
     # Helpers -------------------------------------------------------------------------------
 
@@ -532,6 +551,95 @@ class Client:
             return method(request, timeout=self._timeout, metadata=self._metadata)
         except grpc.RpcError as e:
             raise from_rpc_error(e) from None
+
+
+class _OutputTracker:
+    """Matches a stream's answers to its batches and checks their output counts: one per
+    sample (plain), any number (resampling), or one per sample over the stream, one sample
+    behind (a derived item: ``owed`` counts the samples still to be answered). The stream
+    ends with one more answer, end_of_stream, when it holds outputs back (derived or mean)."""
+
+    def __init__(self, resampling: bool, mean: bool) -> None:
+        self.resampling = resampling
+        self.mean = mean
+        self.derives = False  # the conversion in force has a derived item
+        self.owed = 0
+        self.last_sequence = 0
+        self.ended = False
+
+    def next(self, response: Any, pending: Deque[Tuple[int, int, int, bool]]) -> Any:
+        """Returns the batch (sequence, n, k, sets_spec) that ``response`` answers."""
+        self._check_not_ended(response)
+        expected = pending.popleft() if pending else None
+        if expected is None or response.sequence != expected[0]:
+            raise DataLossError(
+                grpc.StatusCode.DATA_LOSS,
+                f"ConvertStream: got the answer to batch {response.sequence}, "
+                + (
+                    f"but batch {expected[0]} is next and got none"
+                    if expected
+                    else "but every batch sent was already answered"
+                ),
+            )
+        self.last_sequence = expected[0]
+        return expected
+
+    def end(self, response: Any, pending: Deque[Tuple[int, int, int, bool]]) -> int:
+        """Checks the end-of-stream answer; returns its sequence, the last batch's."""
+        self._check_not_ended(response)
+        if pending:
+            raise DataLossError(
+                grpc.StatusCode.DATA_LOSS,
+                f"ConvertStream: the end-of-stream answer came before batch {pending[0][0]}'s",
+            )
+        if not (self.derives or self.mean) or response.sequence != self.last_sequence:
+            raise InternalError(
+                grpc.StatusCode.INTERNAL,
+                f"ConvertStream: an end-of-stream answer (sequence {response.sequence}) in a "
+                f"stream that holds nothing back, or not after its last batch "
+                f"({self.last_sequence})",
+            )
+        self.ended = True
+        return response.sequence
+
+    def outputs(self, sequence: int, n: int, result: Any, width: int) -> int:
+        """Returns the number of outputs ``result`` holds, checked."""
+        if result.sample_count != n:
+            self._lost(
+                sequence,
+                f"{result.sample_count} samples ({len(result.values)} values) for {n} sent",
+            )
+        if self.resampling:
+            outputs = result.output_count
+        elif self.derives:
+            self.owed += n
+            outputs = result.output_count
+            if outputs > self.owed:
+                self._lost(sequence, f"{outputs} outputs where {self.owed} samples were due")
+            self.owed -= outputs
+        else:
+            outputs = _wire.output_count(result)
+            if outputs != n:
+                self._lost(sequence, f"{outputs} outputs for {n} samples")
+        if len(result.values) != outputs * width:
+            self._lost(sequence, f"{len(result.values)} values for {outputs} outputs of {width}")
+        if self.derives and len(result.derived_status) != outputs:
+            self._lost(sequence, f"{len(result.derived_status)} derived statuses, {outputs} due")
+        return outputs
+
+    def _check_not_ended(self, response: Any) -> None:
+        if self.ended:
+            raise DataLossError(
+                grpc.StatusCode.DATA_LOSS,
+                f"ConvertStream: an answer (sequence {response.sequence}) after the "
+                "end-of-stream one",
+            )
+
+    @staticmethod
+    def _lost(sequence: int, what: str) -> None:
+        raise DataLossError(
+            grpc.StatusCode.DATA_LOSS, f"ConvertStream: the answer to batch {sequence} holds {what}"
+        )
 
 
 def _pem(source: Optional[PemSource], name: str) -> Optional[bytes]:

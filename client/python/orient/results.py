@@ -111,7 +111,9 @@ class StreamSummary:
     code name (e.g. ``{"SAMPLE_ERROR_CODE_TIMESTAMP_OUT_OF_ORDER": 2}``); ``gimbal_locked``:
     outputs flagged locked; ``gaps``: gaps reported; ``skipped_grid_points``: grid points not
     output; ``covariances_not_provided``: good outputs of a record holding a covariance "not
-    provided" (first element −1, passed through unchanged: docs/conventions.md §8).
+    provided" (first element −1, passed through unchanged: docs/conventions.md §8);
+    ``derived_one_sided`` / ``derived_unavailable``: good outputs whose derived items
+    (docs/conventions.md §9) are one-sided (the stream's last sample) or NaN (not computable).
     """
 
     samples_in: int = 0
@@ -122,6 +124,8 @@ class StreamSummary:
     gaps: int = 0
     skipped_grid_points: int = 0
     covariances_not_provided: int = 0
+    derived_one_sided: int = 0
+    derived_unavailable: int = 0
 
 
 @dataclass
@@ -143,6 +147,18 @@ class StreamResult:
     ``items`` gives a record's output items by label or index (``result.items["gyro"]``:
     (n, 3)), laid out by ``output_items``, the items of the conversion in force (set on every
     result, unlike ``conversion``).
+
+    Streams that hold outputs back (docs/conventions.md §9): with a derived item in the ``to``
+    spec (``"quat+angvel:body:derived"``) ``values``, ``gimbal_lock`` and ``timestamps_ns``
+    are the outputs of the samples before — each sample is answered when its successor
+    arrives, so the outputs lag the input by one and may straddle batches — and
+    ``derived_status`` names how each output's derived values were made: ``"centred"`` (from
+    both neighbours), ``"one_sided"`` (the stream's last sample, from its predecessors) or
+    ``"unavailable"`` (NaN: the first sample, either side of a gap or of a bad sample); it
+    is None for a conversion without a derived item. The stream's last outputs (the last
+    sample, or with ``resample_method="mean"`` the last window) come in one more result
+    after the last batch, with ``end_of_stream`` True, the last batch's ``sequence`` and
+    ``input_count`` 0.
     """
 
     sequence: int
@@ -156,6 +172,8 @@ class StreamResult:
     gaps: List[Gap] = field(default_factory=list)
     summary: Optional[StreamSummary] = None
     output_items: List[RecordItem] = field(default_factory=list)
+    derived_status: Optional[np.ndarray] = None
+    end_of_stream: bool = False
 
     @property
     def items(self) -> Items:

@@ -20,8 +20,17 @@ void LogMap(const double* q, double* r) {
   const double sign = q[0] < 0 ? -1.0 : 1.0;  // the shorter arc: w ≥ 0
   const double w = sign * q[0], x = sign * q[1], y = sign * q[2], z = sign * q[3];
   const double s = std::sqrt(x * x + y * y + z * z);
-  // angle/s = 2·atan2(s, w)/s, which tends to 2/w as s → 0.
-  const double k = s < 1e-12 ? 2 / w : 2 * std::atan2(s, w) / s;
+  // angle/s = 2·atan2(s, w)/s. Neighbouring samples of a stream are close, where the series
+  // of atan(u)/u in u = s/w is exact to rounding (the first term left out, u¹⁰/11, is below
+  // 1e-18 for u < 0.02) and several times cheaper than atan2.
+  const double u = w > 0 ? s / w : 1.0;
+  double k;
+  if (u < 0.02) {
+    const double u2 = u * u;
+    k = 2 / w * (1 - u2 * (1.0 / 3 - u2 * (1.0 / 5 - u2 * (1.0 / 7 - u2 / 9))));
+  } else {
+    k = 2 * std::atan2(s, w) / s;
+  }
   r[0] = x * k, r[1] = y * k, r[2] = z * k;
 }
 
@@ -54,14 +63,17 @@ void ChordalMean(const double* m, double* q) {
       diag += a[5 * i] * a[5 * i];
       for (int j = i + 1; j < 4; ++j) off += a[4 * i + j] * a[4 * i + j];
     }
-    if (off <= 1e-34 * diag) break;
+    if (off <= 1e-30 * diag) break;  // off-diagonal entries below 1e-15 of the diagonal
     for (int p = 0; p < 4; ++p) {
       for (int r = p + 1; r < 4; ++r) {
         const double apr = a[4 * p + r];
         if (apr == 0) continue;
         const double theta = (a[5 * r] - a[5 * p]) / (2 * apr);
-        const double t = (theta >= 0 ? 1.0 : -1.0) / (std::fabs(theta) + std::hypot(theta, 1.0));
-        const double c = 1 / std::hypot(t, 1.0), s = t * c;
+        // hypot is exact but slow; θ² + 1 cannot overflow below 1e150, and beyond it t ≈ 1/2θ.
+        const double at = std::fabs(theta);
+        const double t =
+            at > 1e150 ? 0.5 / theta : (theta >= 0 ? 1.0 : -1.0) / (at + std::sqrt(at * at + 1));
+        const double c = 1 / std::sqrt(t * t + 1), s = t * c;
         for (int k = 0; k < 4; ++k) {
           const double akp = a[4 * k + p], akr = a[4 * k + r];
           a[4 * k + p] = c * akp - s * akr;

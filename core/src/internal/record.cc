@@ -436,8 +436,11 @@ double SmallestEigenvalue(const double* m, int n) {
         if (apq == 0) continue;
         // The rotation in the (p, q) plane that zeroes a_pq.
         const double theta = (a[q * n + q] - a[p * n + p]) / (2 * apq);
-        const double t = (theta >= 0 ? 1.0 : -1.0) / (std::fabs(theta) + std::hypot(theta, 1.0));
-        const double c = 1 / std::hypot(t, 1.0), s = t * c;
+        // hypot is exact but slow; θ² + 1 cannot overflow below 1e150, and beyond it t ≈ 1/2θ.
+        const double at = std::fabs(theta);
+        const double t =
+            at > 1e150 ? 0.5 / theta : (theta >= 0 ? 1.0 : -1.0) / (at + std::sqrt(at * at + 1));
+        const double c = 1 / std::sqrt(t * t + 1), s = t * c;
         for (int k = 0; k < n; ++k) {
           const double akp = a[k * n + p], akq = a[k * n + q];
           a[k * n + p] = c * akp - s * akq;

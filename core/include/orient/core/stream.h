@@ -158,6 +158,9 @@ class StreamConverter {
   void CloseWindow();
   int64_t WindowStart(int64_t k) const;
   int64_t WindowOf(int64_t t) const;
+  // The bounds of the last window WindowOf found (a cache: they never change for a stream).
+  mutable bool has_window_bounds_ = false;
+  mutable int64_t window_bounds_k_ = 0, window_lo_ = 0, window_hi_ = 0;
   void PushGrid(int64_t t, const double* q, const double* items, DerivedStatus d);
   void WriteOutputs(size_t n, const int64_t* times, const double* q, const double* items,
                     const DerivedStatus* derived, SampleStatus* status, OutputSink* sink,

@@ -17,8 +17,16 @@
 // is written and the command stops; with OnError::kSkip every bad row is reported, every good
 // row is written in order, and the exit code is kExitBadRows at the end. Timestamps out of
 // order are bad rows too (the server's TIMESTAMP_OUT_OF_ORDER). At the end, the stream's
-// summary (samples in and out, errors by kind, gimbal-locked outputs, gaps) goes to `err`,
-// after a note for each of the first gaps.
+// summary (samples in and out, errors by kind, gimbal-locked outputs, gaps; derived outputs
+// one-sided or unavailable when any) goes to `err`, after a note for each of the first gaps.
+//
+// Derived items (docs/conventions.md §9), e.g. --to='ypr:deg+angvel:body:derived:deg': the
+// rates come from the rows' times, so they need time_column (times in time_unit, default
+// ns). Each row is answered when the next one arrives and the last one after the input ends
+// (the server's end-of-stream response), so the output lags the input by a row; every good
+// row is still written, in order, with its own time field. A rate that cannot be computed (the
+// first row, either side of a gap or of a bad row) is written as nan. resample_method kMean
+// averages each grid window instead of interpolating; its last window comes at the end too.
 #ifndef ORIENT_CLIENT_CPP_CONVERT_COMMAND_H_
 #define ORIENT_CLIENT_CPP_CONVERT_COMMAND_H_
 
@@ -36,6 +44,8 @@ namespace orient::cli {
 enum class OnError { kFail, kSkip };
 enum class HeaderMode { kAuto, kYes, kNo };
 enum class Progress { kAuto, kAlways, kNever };
+// StreamOptions.resample_method: how each grid row is made (docs/conventions.md §9).
+enum class ResampleMethod { kSlerp, kMean };
 
 struct ConvertOptions {
   std::string from;
@@ -52,9 +62,12 @@ struct ConvertOptions {
   // gaps longer than max_gap_ns reported and never resampled across (0: no limit). Sent as
   // given: the server judges them, and a value it refuses fails the command with its message
   // (INVALID_ARGUMENT, kExitUsage) before any row is read.
+  // resample_method kMean: each grid row the mean of the rows in its window (needs
+  // resample_hz; the server refuses it without).
   bool continuous = false;
   double resample_hz = 0;
   int64_t max_gap_ns = 0;
+  ResampleMethod resample_method = ResampleMethod::kSlerp;
   // kAuto: the first line is a header if it starts with '#' or holds no number; kYes: it is;
   // kNo: every line is data. A header in gives a header out: the time field's name (if any),
   // then the output value names from the server.

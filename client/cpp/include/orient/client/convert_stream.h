@@ -22,6 +22,14 @@
 // has answered them all: gRPC can end a stream OK with fewer responses than requests when a
 // message is corrupted in transit, and this is where that is caught, as kDataLoss.
 //
+// Streams that hold outputs back (docs/conventions.md §9): with a derived item in `to`
+// (DerivesItems) each response carries the outputs of the samples before, with their
+// timestamps and one derived status each, so the outputs lag the samples; with
+// resample_method MEAN a window is answered once a later sample arrives. Such a stream sends
+// one more response after CloseSend, end_of_stream set, with the sequence of the last request,
+// sample_count 0 and the outputs still held; Read gives it like any other. A derived stream
+// without resampling owes one output per sample sent: one that ends OK owing any is kDataLoss.
+//
 // Threads: one thread may Send / CloseSend while another Reads (gRPC's rule for a sync
 // bidirectional stream); the record of unanswered requests is shared under a lock. The stream
 // must outlive both threads' calls. Destroying a stream that has not ended cancels it.
@@ -42,6 +50,10 @@
 #include "orient/v1/orient_service.grpc.pb.h"
 
 namespace orient::client {
+
+// True if `info`'s `to` spec (the server's canonical text) has a derived item
+// ("angvel:body:derived"): its outputs come one sample behind (docs/conventions.md §9).
+bool DerivesItems(const v1::ConversionInfo& info);
 
 class ConvertStream {
  public:
@@ -96,6 +108,13 @@ class ConvertStream {
 
   // Checks `response` against the oldest pending request, which it then removes.
   absl::Status Check(const v1::ConvertStreamResponse& response);
+  // Checks the end-of-stream response: after every request was answered, in a stream that
+  // holds outputs back.
+  absl::Status CheckEnd(const v1::ConvertStreamResponse& response);
+  // Checks a result's outputs: `outputs` of them, each with its values, a derived status in a
+  // derived stream and a gimbal flag if any; and `timestamps` timestamps.
+  absl::Status CheckOutputs(const v1::BatchResult& result, uint64_t sequence, uint64_t outputs,
+                            uint64_t timestamps) const;
   // Ends the call and records `status` as the stream's final answer.
   absl::Status End(absl::Status status);
 
@@ -110,10 +129,14 @@ class ConvertStream {
   uint64_t answered_ ABSL_GUARDED_BY(mu_) = 0;
   bool send_closed_ ABSL_GUARDED_BY(mu_) = false;
   bool resampling_ ABSL_GUARDED_BY(mu_) = false;  // the first request's options.resample_hz > 0
+  bool mean_ ABSL_GUARDED_BY(mu_) = false;        // its options.resample_method is MEAN
 
   // Reader-side state (the Read thread only).
-  uint32_t input_width_ = 0;   // k of the conversion in force; 0 before the first
-  uint32_t output_width_ = 0;  // m
+  uint32_t input_width_ = 0;    // k of the conversion in force; 0 before the first
+  uint32_t output_width_ = 0;   // m
+  bool derives_ = false;        // the conversion in force has a derived item
+  uint64_t owed_ = 0;           // derived, not resampling: samples sent whose output is to come
+  bool end_of_stream_ = false;  // the end-of-stream response was read
   bool ended_ = false;
   absl::Status final_status_;
 };
