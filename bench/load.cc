@@ -7,7 +7,9 @@
 //             turns message by message)
 //   unary     K threads of Convert calls: calls/s and samples/s
 // Each conversion is quat@ned → quat@ros (--record=quat, 4 values a sample) or an IMU record
-// quat+angvel:body+vec:body@ned → @ros (--record=imu, 10 values), so requests and responses
+// quat+angvel:body+vec:body@ned → @ros (--record=imu, 10 values), or a stream deriving a body
+// rate, quat → quat+angvel:body:derived (--record=derived, timestamped, streams only; its
+// outputs come one behind and the last in the end-of-stream response), so requests and responses
 // have the same size on every server. Streams are compared with the faster echo of each round:
 // orientd's read-ahead (--slots=3) and a wider one (64) are both run, since which is faster
 // depends on the machine; ping-pong (one message in flight) and unary calls do not use it and
@@ -49,8 +51,9 @@ ABSL_FLAG(std::string, echo_slots, "3,64",
           "the faster of them in each round, ping-pong and unary with the first. Empty: one "
           "--echo started without --slots (another orientd as the baseline, say).");
 ABSL_FLAG(std::string, record, "quat",
-          "What a sample is: quat (quat@ned → quat@ros, 4 values) or imu "
-          "(quat+angvel:body+vec:body@ned → @ros, 10 values).");
+          "What a sample is: quat (quat@ned → quat@ros, 4 values), imu "
+          "(quat+angvel:body+vec:body@ned → @ros, 10 values) or derived (quat → "
+          "quat+angvel:body:derived, timestamped; --modes=stream only).");
 ABSL_FLAG(int, batch, 0, "Samples per message; 0 runs 1, 16, 256 and 4096.");
 ABSL_FLAG(int, streams, 0, "Concurrent streams (or unary threads); 0 runs 1 and 8.");
 ABSL_FLAG(double, seconds, 2.0, "Length of each measurement, per server and round.");
@@ -93,13 +96,15 @@ struct Result {
 // What is converted: both specs and the values a sample (the same on both sides).
 struct Workload {
   std::string from, to;
-  int width = 4;
+  int width = 4;       // values a sample in
+  bool timed = false;  // requests carry timestamps (a derived stream needs them)
 };
 
 Workload WorkloadNamed(const std::string& record) {
   if (record == "imu") {
     return {"quat+angvel:body+vec:body@ned", "quat+angvel:body+vec:body@ros", 10};
   }
+  if (record == "derived") return {"quat", "quat+angvel:body:derived", 4, true};
   return {"quat@ned", "quat@ros", 4};
 }
 
@@ -121,9 +126,18 @@ void SetSpecs(const Workload& w, ConvertStreamRequest* r) {
   r->mutable_to()->set_text(w.to);
 }
 
-// Samples in a result, from its values: the echo's sample_count assumes quaternions.
+// Samples in a result: orientd's output_count, or for the echo (which leaves it 0 and echoes the
+// input) its values; the echo's sample_count assumes quaternions.
 int64_t SamplesIn(const Workload& w, const orient::v1::BatchResult& r) {
-  return r.values_size() / w.width;
+  return r.output_count() > 0 ? r.output_count() : r.values_size() / w.width;
+}
+
+// Timestamps for the next batch of a timed workload, 10 ms apart across the whole stream.
+void NextTimes(const Workload& w, int batch, int64_t* t, ConvertStreamRequest* r) {
+  if (!w.timed) return;
+  auto* times = r->mutable_batch()->mutable_timestamps_ns();
+  times->Resize(batch, 0);
+  for (int i = 0; i < batch; ++i) times->Set(i, *t += 10'000'000);
 }
 
 std::shared_ptr<grpc::Channel> Connect(const std::string& address) {
@@ -157,8 +171,10 @@ Result Stream(const Workload& w, const std::string& address, int batch, int stre
         FillRequest(values, &request);
         SetSpecs(w, &request);
         // At least one request, however late the thread starts (a tiny --seconds in a test).
+        int64_t t = 0;
         for (uint64_t seq = 1; seq == 1 || Clock::now() < stop; ++seq) {
           request.set_sequence(seq);
+          NextTimes(w, batch, &t, &request);
           if (!rw->Write(request)) break;
           if (seq == 1) request.clear_from(), request.clear_to();
         }
@@ -394,8 +410,14 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::string record = absl::GetFlag(FLAGS_record);
-  if (record != "quat" && record != "imu") {
-    std::fprintf(stderr, "orient_load: --record must be quat or imu\n");
+  if (record != "quat" && record != "imu" && record != "derived") {
+    std::fprintf(stderr, "orient_load: --record must be quat, imu or derived\n");
+    return 2;
+  }
+  if (record == "derived" && absl::GetFlag(FLAGS_modes) != "stream") {
+    std::fprintf(stderr,
+                 "orient_load: --record=derived takes --modes=stream (a derived item "
+                 "needs a stream)\n");
     return 2;
   }
   const Workload work = WorkloadNamed(record);
