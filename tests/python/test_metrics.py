@@ -142,6 +142,28 @@ def test_stream_counts_batches_errors_and_the_open_stream(server):
     assert m['orient_samples_total{method="Convert"}'] == 0
 
 
+def test_derived_outputs_are_counted_by_estimate(server):
+    """docs/conventions.md §9: a stream's first sample has no rate (unavailable) and its last,
+    answered at the end, a one-sided one; so do both sides of a gap."""
+    t = np.array([0, 10, 20, 30, 1_000_030, 1_000_040, 1_000_050]) * 1_000_000
+    rates = np.linspace(0, 0.6, len(t))
+    q = np.column_stack([np.cos(rates / 2), np.zeros(len(t)), np.zeros(len(t)),
+                         np.sin(rates / 2)])
+    m = server.metrics()
+    assert m['orient_derived_outputs_total{estimate="one_sided"}'] == 0
+    assert m['orient_derived_outputs_total{estimate="unavailable"}'] == 0
+    with orient.Client(server.address, timeout=30) as client:
+        results = list(client.stream([orient.Batch(q, timestamps_ns=t)], "quat",
+                                     "quat+angvel:body:derived", max_gap_s=0.5))
+    statuses = [s for r in results for s in r.derived_status]
+    assert statuses.count("one_sided") == 1
+    # The first sample, and the two either side of the one-second gap.
+    assert statuses.count("unavailable") == 3
+    m = wait_for(server, 'orient_derived_outputs_total{estimate="one_sided"}', 1)
+    assert m['orient_derived_outputs_total{estimate="one_sided"}'] == 1
+    assert m['orient_derived_outputs_total{estimate="unavailable"}'] == 3
+
+
 def test_stream_ended_by_a_bad_spec_is_counted_by_its_code(server):
     with orient.Client(server.address, timeout=30) as client:
         with pytest.raises(orient.InvalidArgumentError):
