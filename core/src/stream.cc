@@ -294,7 +294,7 @@ void StreamConverter::ProcessStaged(absl::Span<const double> values,
     }
     if (st.ok()) last_time_ns_ = t, has_last_time_ = true;
     if (derived) {
-      Derive(t, q, items, st, report);
+      Derive(t, q, items, st);
     } else if (st.ok()) {
       StageSample(t, q, items, nullptr, DerivedStatus::kNone, st);
     }
@@ -321,8 +321,7 @@ void StreamConverter::StageHeld(const Held& h, const double* omega, DerivedStatu
 
 // Each good sample completes the one before it: its rate needs both neighbours (§9).
 void StreamConverter::Derive(int64_t t, const double* q, const double* items,
-                             const SampleStatus& st, BatchReport* report) {
-  (void)report;
+                             const SampleStatus& st) {
   if (!st.ok()) {
     FlushDerivation(/*end=*/false);  // a neighbour that is bad: no rate
     if (options_.resample_hz <= 0) StageSample(t, q, items, nullptr, DerivedStatus::kNone, st);

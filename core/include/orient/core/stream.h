@@ -145,8 +145,7 @@ class StreamConverter {
     double q[4] = {1, 0, 0, 0};
     std::vector<double> items;
   };
-  void Derive(int64_t t, const double* q, const double* items, const SampleStatus& st,
-              BatchReport* report);
+  void Derive(int64_t t, const double* q, const double* items, const SampleStatus& st);
   void StageHeld(const Held& h, const double* omega, DerivedStatus d);
   void StageSample(int64_t t, const double* q, const double* items, const double* omega,
                    DerivedStatus d, const SampleStatus& st);
