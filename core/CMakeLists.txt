@@ -5,6 +5,7 @@
 add_library(orient_core
   src/axis_angle.cc
   src/continuity.cc
+  src/detect.cc
   src/convert.cc
   src/euler.cc
   src/frames.cc

@@ -30,3 +30,6 @@ orient_core_test(derive_test)
 target_link_libraries(derive_test PRIVATE Orient::core_internal)
 orient_core_test(mean_test)
 target_link_libraries(mean_test PRIVATE Orient::core_internal)
+# Detect (orient/core/detect.h): synthetic logs in known conventions, every wrong reading tried.
+orient_core_test(detect_test)
+target_compile_definitions(detect_test PRIVATE ORIENT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
