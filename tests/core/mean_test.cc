@@ -421,7 +421,11 @@ TEST(MeanResampling, AMillionSamplesRunInConstantMemory) {
   EXPECT_EQ(outputs, 10001);  // 1000 s at 10 Hz, both ends' windows included
   EXPECT_EQ(s->summary().samples_in, 1000000);
   EXPECT_LT(worst, 1e-12);
+#if !defined(__SANITIZE_ADDRESS__)
+  // Under AddressSanitizer the resident size measures its quarantine of freed blocks, not the
+  // stream: there the outputs above are the check.
   EXPECT_LT(ResidentBytes() - resident_after_first, 4 << 20);
+#endif
 }
 
 // White-box: the core's Jacobi eigensolver against Eigen's, on random sums of outer products.
