@@ -60,7 +60,7 @@ if(TARGET orient_client)
   install(DIRECTORY ${ORIENT_PROTO_GEN_DIR}/grpc
     DESTINATION ${_health_include} COMPONENT dev FILES_MATCHING PATTERN "*.h")
   install(FILES ${ORIENT_PROTO_ROOT}/orient/v1/spec.proto ${ORIENT_PROTO_ROOT}/orient/v1/convert.proto
-                ${ORIENT_PROTO_ROOT}/orient/v1/describe.proto
+                ${ORIENT_PROTO_ROOT}/orient/v1/describe.proto ${ORIENT_PROTO_ROOT}/orient/v1/detect.proto
                 ${ORIENT_PROTO_ROOT}/orient/v1/orient_service.proto
     DESTINATION ${CMAKE_INSTALL_DATADIR}/orient/proto/orient/v1 COMPONENT dev)
   install(EXPORT OrientClientTargets NAMESPACE Orient:: DESTINATION ${ORIENT_INSTALL_CMAKEDIR}

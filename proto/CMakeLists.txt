@@ -14,6 +14,7 @@ set(ORIENT_PROTO_FILES
   orient/v1/spec.proto
   orient/v1/convert.proto
   orient/v1/describe.proto
+  orient/v1/detect.proto
   orient/v1/orient_service.proto
   CACHE INTERNAL "the orient.v1 .proto files, relative to ORIENT_PROTO_ROOT")
 

@@ -11,6 +11,8 @@ add_library(orient_server_lib
   src/converter_cache.cc
   src/convert_stream_reactor.cc
   src/describe.cc
+  src/detect_reactor.cc
+  src/detect_session.cc
   src/health_service.cc
   src/limits.cc
   src/listener_watch.cc

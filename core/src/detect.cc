@@ -19,7 +19,10 @@ namespace orient {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr int kFingerprintSamples = 256;  // samples compared to tell equivalent readings apart
+constexpr double kStandardGravityM_S2 = 9.80665;
+constexpr int kFingerprintSamples = 256;
+constexpr int64_t kMinPairs = 50;  // fewer paired samples: insufficient  // samples compared to
+                                   // tell equivalent readings apart
 
 // Every reading the grammar can express for the representations asked about.
 std::vector<Spec> Readings(const std::optional<Representation>& asked, int value_count) {
@@ -188,6 +191,17 @@ std::string UpAxis(const double* m) {
   return absl::StrCat(m[k] >= 0 ? "+" : "-", std::string(1, static_cast<char>('x' + k)));
 }
 
+// A JPL quaternion (scalar last) is C(q) = R_Hamilton(q)ᵀ for the same four numbers, so one of
+// the world-to-body rotation reads as Hamilton body-to-world (docs/conventions.md §10).
+std::vector<std::string> Notes(const Spec& s) {
+  if (s.representation != Representation::kQuaternion ||
+      s.quaternion_order != QuaternionOrder::kXyzw) {
+    return {};
+  }
+  return {s.passive ? "JPL quaternion (x y z w) of the body-to-world rotation"
+                    : "JPL quaternion (x y z w) of the world-to-body rotation"};
+}
+
 // The presets whose world triad has `up` as its up axis.
 std::vector<std::string> PresetsWithUp(const std::string& up) {
   std::vector<std::string> out;
@@ -196,6 +210,65 @@ std::vector<std::string> PresetsWithUp(const std::string& up) {
       const char c = p.world[k];
       const std::string axis = std::string(1, static_cast<char>('x' + k));
       if ((c == 'U' && up == "+" + axis) || (c == 'D' && up == "-" + axis)) out.push_back(p.name);
+    }
+  }
+  return out;
+}
+
+absl::Status CheckOptions(const DetectOptions& o) {
+  if (o.accel_sign != 1 && o.accel_sign != -1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("accel_sign: ", o.accel_sign, " is neither 1 nor -1"));
+  }
+  if (o.pair_tolerance_ns < 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("pair tolerance: ", o.pair_tolerance_ns, " ns is negative"));
+  }
+  return absl::OkStatus();
+}
+
+// The IMU in m/s² (+g up) and rad/s, whatever units the input is in.
+struct ScaledImu {
+  std::vector<double> accel, gyro;
+};
+ScaledImu ScaleImu(const DetectInput& in, const DetectOptions& o) {
+  ScaledImu out;
+  const double a =
+      o.accel_sign * (o.accel_unit == AccelUnit::kStandardGravity ? kStandardGravityM_S2 : 1.0);
+  const double w = o.gyro_unit == AngleUnit::kDegrees ? internal::kRadPerDeg : 1.0;
+  out.accel.reserve(in.accel.size());
+  for (double v : in.accel) out.accel.push_back(a * v);
+  out.gyro.reserve(in.gyro.size());
+  for (double v : in.gyro) out.gyro.push_back(w * v);
+  return out;
+}
+
+// Which IMU samples sit at a clipped accelerometer reading: an axis's largest (or smallest)
+// value repeated exactly in at least kSaturatedShare of the samples (and kSaturatedMin) is a
+// plateau, the sign of a sensor at the end of its range; such samples measure less than the
+// true force and are left out (docs/conventions.md §10).
+constexpr double kSaturatedShare = 0.005;
+constexpr int64_t kSaturatedMin = 5;
+constexpr double kSaturatedFloor = 1.0;  // m/s²: plateaus nearer zero are quantisation
+std::vector<bool> Saturated(const std::vector<double>& accel) {
+  const size_t m = accel.size() / 3;
+  std::vector<bool> out(m, false);
+  if (m == 0) return out;
+  for (int k = 0; k < 3; ++k) {
+    double hi = -std::numeric_limits<double>::infinity(), lo = -hi;
+    for (size_t i = 0; i < m; ++i) {
+      hi = std::max(hi, accel[3 * i + k]);
+      lo = std::min(lo, accel[3 * i + k]);
+    }
+    for (double edge : {hi, lo}) {
+      if (!(std::fabs(edge) >= kSaturatedFloor)) continue;
+      int64_t count = 0;
+      for (size_t i = 0; i < m; ++i) count += accel[3 * i + k] == edge ? 1 : 0;
+      const double need = std::max<double>(kSaturatedMin, kSaturatedShare * static_cast<double>(m));
+      if (static_cast<double>(count) < need) continue;
+      for (size_t i = 0; i < m; ++i) {
+        if (accel[3 * i + k] == edge) out[i] = true;
+      }
     }
   }
   return out;
@@ -225,13 +298,54 @@ absl::Status CheckShapes(const DetectInput& in) {
   return absl::OkStatus();
 }
 
-// The verdict from the ranked fits (see the header).
-void Judge(const std::vector<Fit>& groups, double g, DetectReport* r) {
-  const Fit& best = groups.front();
-  const Fit* second = groups.size() > 1 ? &groups[1] : nullptr;
-  if (r->pairs < 50) {
+// Readings that give the same rotation for every sample: one candidate, its best spelling first.
+struct Group {
+  Fit best;
+  std::vector<Spec> others;
+};
+
+std::vector<Group> GroupSameRotations(std::vector<Fit> ranked) {
+  std::vector<Group> groups;
+  for (Fit& f : ranked) {
+    size_t g = 0;
+    while (g < groups.size() && !SameRotations(groups[g].best, f)) ++g;
+    if (g < groups.size()) {
+      groups[g].others.push_back(f.spec);
+    } else {
+      groups.push_back({std::move(f), {}});
+    }
+  }
+  return groups;
+}
+
+DetectCandidate ToCandidate(Group g) {
+  DetectCandidate c;
+  c.spec = g.best.text;
+  c.score = g.best.score;
+  c.residual_m_s2 = g.best.residual;
+  c.gravity_m_s2 = g.best.gravity;
+  c.gyro_rms_rad_s = g.best.gyro_rms;
+  c.world_up = UpAxis(g.best.mean);
+  c.consistent_presets = PresetsWithUp(c.world_up);
+  c.notes = Notes(g.best.spec);
+  for (const Spec& s : g.others) {
+    c.equivalent.push_back(FormatSpec(s));
+    for (std::string& n : Notes(s)) c.notes.push_back(std::move(n));
+  }
+  return c;
+}
+
+// The verdict from the ranked candidates (see the header).
+void Judge(const std::vector<Group>& groups, double g, DetectReport* r) {
+  const Fit& best = groups.front().best;
+  const Fit* second = groups.size() > 1 ? &groups[1].best : nullptr;
+  if (r->pairs < kMinPairs) {
     r->verdict = Verdict::kInsufficient;
-    r->reason = absl::StrCat("only ", r->pairs, " IMU samples pair with an orientation");
+    r->reason = absl::StrCat("only ", r->pairs, " IMU samples pair with an orientation",
+                             r->saturated > 0 ? absl::StrCat(" once the ", r->saturated,
+                                                             " with a saturated accelerometer "
+                                                             "axis are left out")
+                                              : "");
   } else if (best.range < 0.2) {
     r->verdict = Verdict::kInsufficient;
     r->reason = absl::StrFormat(
@@ -276,19 +390,35 @@ absl::string_view VerdictName(Verdict v) {
   return "unknown";
 }
 
-absl::StatusOr<DetectReport> Detect(const DetectInput& in, const DetectOptions& options) {
-  ORIENT_RETURN_IF_ERROR(CheckShapes(in));
-  const std::vector<Spec> readings = Readings(options.representation, in.value_count);
+absl::StatusOr<DetectReport> Detect(const DetectInput& input, const DetectOptions& options) {
+  ORIENT_RETURN_IF_ERROR(CheckShapes(input));
+  ORIENT_RETURN_IF_ERROR(CheckOptions(options));
+  const std::vector<Spec> readings = Readings(options.representation, input.value_count);
   if (readings.empty()) {
-    return absl::InvalidArgumentError(absl::StrCat("no representation holds ", in.value_count,
+    return absl::InvalidArgumentError(absl::StrCat("no representation holds ", input.value_count,
                                                    " values (", RepresentationNames(), ")"));
   }
+  const ScaledImu imu = ScaleImu(input, options);
+  DetectInput in = input;
+  in.accel = imu.accel;
+  in.gyro = imu.gyro;
   DetectReport report;
+  report.orientation_samples = static_cast<int64_t>(in.orientation_ns.size());
+  report.imu_samples = static_cast<int64_t>(in.imu_ns.size());
+  report.pair_tolerance_ns = options.pair_tolerance_ns;
+  report.readings_tried = static_cast<int>(readings.size());
   report.undetermined = {
       "the heading: which horizontal direction the world's axes point (ENU and NWU alike)",
       "the world's handedness", "the body's forward axis"};
-  const std::vector<Pair> pairs =
-      PairByTime(in.orientation_ns, in.imu_ns, options.pair_tolerance_ns);
+  const std::vector<bool> saturated = Saturated(imu.accel);
+  std::vector<Pair> pairs;
+  for (const Pair& p : PairByTime(in.orientation_ns, in.imu_ns, options.pair_tolerance_ns)) {
+    if (saturated[p.imu]) {
+      ++report.saturated;
+    } else {
+      pairs.push_back(p);
+    }
+  }
   report.pairs = static_cast<int64_t>(pairs.size());
   std::vector<Fit> fits;
   for (const Spec& s : readings) {
@@ -297,37 +427,17 @@ absl::StatusOr<DetectReport> Detect(const DetectInput& in, const DetectOptions& 
   }
   if (fits.empty()) {
     report.verdict = Verdict::kInsufficient;
-    report.reason = "no reading converts the orientations, or no IMU sample pairs with one";
+    report.reason = report.saturated > 0 && pairs.empty()
+                        ? "every paired IMU sample has a saturated accelerometer axis"
+                        : "no reading converts the orientations, or no IMU sample pairs with one";
     return report;
   }
   std::stable_sort(fits.begin(), fits.end(),
                    [](const Fit& a, const Fit& b) { return a.score < b.score; });
-  std::vector<Fit> groups;
-  std::vector<std::vector<std::string>> spellings;
-  for (Fit& f : fits) {
-    size_t g = 0;
-    while (g < groups.size() && !SameRotations(groups[g], f)) ++g;
-    if (g < groups.size()) {
-      spellings[g].push_back(f.text);
-      continue;
-    }
-    groups.push_back(std::move(f));
-    spellings.emplace_back();
-  }
-  report.attitude_range_rad = groups.front().range;
+  std::vector<Group> groups = GroupSameRotations(std::move(fits));
+  report.attitude_range_rad = groups.front().best.range;
   Judge(groups, options.gravity, &report);
-  for (size_t g = 0; g < groups.size(); ++g) {
-    DetectCandidate c;
-    c.spec = groups[g].text;
-    c.equivalent = std::move(spellings[g]);
-    c.score = groups[g].score;
-    c.residual_m_s2 = groups[g].residual;
-    c.gravity_m_s2 = groups[g].gravity;
-    c.gyro_rms_rad_s = groups[g].gyro_rms;
-    c.world_up = UpAxis(groups[g].mean);
-    c.consistent_presets = PresetsWithUp(c.world_up);
-    report.candidates.push_back(std::move(c));
-  }
+  for (Group& g : groups) report.candidates.push_back(ToCandidate(std::move(g)));
   return report;
 }
 

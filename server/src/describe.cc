@@ -127,6 +127,7 @@ v1::DescribeResponse BuildDescribeResponse(const ServiceOptions& options) {
   AddItemKinds(&d);
   v1::Limits* limits = d.mutable_limits();
   limits->set_max_batch_samples(static_cast<uint32_t>(options.max_batch));
+  limits->set_max_detect_samples(static_cast<uint64_t>(options.max_detect_samples));
   limits->set_max_message_bytes(static_cast<uint64_t>(options.max_message_bytes));
   limits->set_max_streams(static_cast<uint32_t>(options.max_streams));
   limits->set_stream_idle_timeout_ms(

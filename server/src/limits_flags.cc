@@ -11,7 +11,11 @@ const orient::server::ServiceOptions kServiceDefaults;
 }  // namespace
 
 ABSL_FLAG(int, max_streams, kServiceDefaults.max_streams,
-          "Most ConvertStreams open at once; one more gets RESOURCE_EXHAUSTED. 0: no limit.");
+          "Most ConvertStream and Detect calls open at once; one more gets RESOURCE_EXHAUSTED. "
+          "0: no limit.");
+ABSL_FLAG(int64_t, max_detect_samples, kServiceDefaults.max_detect_samples,
+          "Most orientation samples, and most IMU samples, one Detect call may send (it holds "
+          "them until it answers); more gets RESOURCE_EXHAUSTED.");
 ABSL_FLAG(absl::Duration, stream_idle_timeout, kServiceDefaults.stream_idle_timeout,
           "A stream with no request read and no response written for this long is ended with "
           "DEADLINE_EXCEEDED. 0: never.");
@@ -72,6 +76,11 @@ ServerLimits LimitsFromFlags() {
 absl::Status AddStreamLimitsFromFlags(ServiceOptions* options) {
   options->max_streams = absl::GetFlag(FLAGS_max_streams);
   options->stream_idle_timeout = absl::GetFlag(FLAGS_stream_idle_timeout);
+  options->max_detect_samples = absl::GetFlag(FLAGS_max_detect_samples);
+  if (options->max_detect_samples < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--max_detect_samples=", options->max_detect_samples, " must be at least 1"));
+  }
   if (options->max_streams < 0) {
     return absl::InvalidArgumentError(
         absl::StrCat("--max_streams=", options->max_streams, " must be 0 (no limit) or more"));

@@ -288,6 +288,7 @@ void AnnounceServing(const OrientdConfig& config, const Serving& serving) {
       .Add("worker_threads", config.worker_threads)
       .AddSeconds("shutdown_grace_s", config.shutdown_grace)
       .Add("max_streams", config.options.max_streams)
+      .Add("max_detect_samples", config.options.max_detect_samples)
       .AddSeconds("stream_idle_timeout_s", config.options.stream_idle_timeout)
       .Add("limits", orient::server::LimitsText(config.limits))
       .Log();

@@ -18,7 +18,7 @@
 namespace orient::server {
 namespace {
 
-constexpr Rpc kRpcs[kRpcCount] = {Rpc::kConvert, Rpc::kConvertStream, Rpc::kDescribe};
+constexpr Rpc kRpcs[kRpcCount] = {Rpc::kConvert, Rpc::kConvertStream, Rpc::kDescribe, Rpc::kDetect};
 
 // Seconds, from 50 µs (a small batch on an idle server) to 10 s (a full batch queued behind
 // others on a busy one).
@@ -49,6 +49,8 @@ absl::string_view RpcName(Rpc rpc) {
       return "ConvertStream";
     case Rpc::kDescribe:
       return "Describe";
+    case Rpc::kDetect:
+      return "Detect";
   }
   return "unknown";
 }
@@ -76,6 +78,12 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
                       .Register(*registry_);
   derived_one_sided_ = &derived.Add({{"estimate", "one_sided"}});
   derived_unavailable_ = &derived.Add({{"estimate", "unavailable"}});
+  auto& detect = prometheus::BuildCounter()
+                     .Name("orient_detect_samples_total")
+                     .Help("Samples of answered Detect calls, by kind (orientation, imu).")
+                     .Register(*registry_);
+  detect_orientation_samples_ = &detect.Add({{"kind", "orientation"}});
+  detect_imu_samples_ = &detect.Add({{"kind", "imu"}});
   auto& batch_samples = prometheus::BuildHistogram()
                             .Name("orient_batch_samples")
                             .Help("Samples per accepted batch, by method.")
@@ -84,7 +92,8 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
                            .Name("orient_rpc_duration_seconds")
                            .Help(
                                "Unary RPC latency in the server, from the call's arrival to "
-                               "its status, by method.")
+                               "its status, and Detect's from the client's half-close, by "
+                               "method.")
                            .Register(*registry_);
   auto& message_duration = prometheus::BuildHistogram()
                                .Name("orient_stream_message_duration_seconds")
@@ -101,9 +110,10 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
     const int i = static_cast<int>(rpc);
     const std::string method(RpcName(rpc));
     rpcs_ok_[i] = &rpcs_->Add({{"method", method}, {"code", CodeLabel(absl::StatusCode::kOk)}});
-    samples_[i] = rpc == Rpc::kDescribe ? nullptr : &samples.Add({{"method", method}});
+    const bool converts = rpc == Rpc::kConvert || rpc == Rpc::kConvertStream;
+    samples_[i] = converts ? &samples.Add({{"method", method}}) : nullptr;
     batch_samples_[i] =
-        rpc == Rpc::kDescribe ? nullptr : &batch_samples.Add({{"method", method}}, BatchBuckets());
+        converts ? &batch_samples.Add({{"method", method}}, BatchBuckets()) : nullptr;
     rpc_duration_[i] = rpc == Rpc::kConvertStream
                            ? nullptr
                            : &rpc_duration.Add({{"method", method}}, LatencyBuckets());
@@ -150,6 +160,11 @@ void Metrics::RecordRpcEnd(Rpc rpc, absl::StatusCode code, absl::Duration latenc
   RpcCounter(rpc, code).Increment();
   prometheus::Histogram* h = rpc_duration_[static_cast<int>(rpc)];
   if (h != nullptr) h->Observe(absl::ToDoubleSeconds(latency));
+}
+
+void Metrics::RecordDetect(int64_t orientation_samples, int64_t imu_samples) {
+  detect_orientation_samples_->Increment(static_cast<double>(orientation_samples));
+  detect_imu_samples_->Increment(static_cast<double>(imu_samples));
 }
 
 void Metrics::StreamOpened() { active_streams_->Increment(); }

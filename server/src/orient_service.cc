@@ -12,6 +12,7 @@
 #include "orient/server/convert_call.h"
 #include "orient/server/convert_stream_reactor.h"
 #include "orient/server/describe.h"
+#include "orient/server/detect_reactor.h"
 #include "orient/server/log.h"
 #include "orient/server/status_mapping.h"
 
@@ -45,6 +46,13 @@ class RejectedStream final
     : public grpc::ServerBidiReactor<v1::ConvertStreamRequest, v1::ConvertStreamResponse> {
  public:
   explicit RejectedStream(const grpc::Status& status) { Finish(status); }
+  void OnDone() override { delete this; }
+};
+
+// A Detect refused before its first read: finishes at once with `status`.
+class RejectedDetect final : public grpc::ServerReadReactor<v1::DetectRequest> {
+ public:
+  explicit RejectedDetect(const grpc::Status& status) { Finish(status); }
   void OnDone() override { delete this; }
 };
 
@@ -138,6 +146,16 @@ grpc::ServerUnaryReactor* OrientService::Describe(grpc::CallbackServerContext* c
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   reactor->Finish(grpc::Status::OK);
   return reactor;
+}
+
+grpc::ServerReadReactor<v1::DetectRequest>* OrientService::Detect(
+    grpc::CallbackServerContext* context, v1::DetectResponse* response) {
+  if (absl::Status auth = Authenticate(context); !auth.ok()) {
+    metrics_.RecordRpcEnd(Rpc::kDetect, auth.code(), absl::ZeroDuration());
+    return new RejectedDetect(ToGrpcStatus(auth));  // deletes itself in OnDone
+  }
+  // Deletes itself in OnDone.
+  return new DetectReactor(context, response, options_, {&workers_, &streams_, &metrics_});
 }
 
 }  // namespace orient::server

@@ -1,5 +1,6 @@
 #include "orient/server/proto_convert.h"
 
+#include <algorithm>
 #include <optional>
 #include <string>
 #include <utility>
@@ -277,6 +278,79 @@ absl::StatusOr<StreamOptions> StreamOptionsFromProto(const v1::StreamOptions& op
   absl::Status valid = ValidateStreamOptions(o);
   if (!valid.ok()) return WithPath("options", valid);
   return o;
+}
+
+absl::StatusOr<DetectSetup> DetectOptionsFromProto(const v1::DetectOptions& o) {
+  DetectSetup s;
+  std::optional<Representation> r;
+  ORIENT_RETURN_IF_ERROR(
+      Decode(kRepresentations, o.representation(), "options.representation", &r));
+  s.options.representation = r;
+  if (r.has_value()) {
+    s.value_count = InfoOf(*r).value_count;
+    if (o.value_count() != 0 && static_cast<int>(o.value_count()) != s.value_count) {
+      return absl::InvalidArgumentError(absl::StrCat("options.value_count: ", o.value_count(),
+                                                     " values, but ", InfoOf(*r).name, " holds ",
+                                                     s.value_count));
+    }
+  } else if (o.value_count() == 0) {
+    return absl::InvalidArgumentError(
+        "options: give the representation, or its value_count for auto (every representation "
+        "with that many values)");
+  } else {
+    s.value_count = static_cast<int>(std::min<uint32_t>(o.value_count(), 1 << 20));
+  }
+  switch (o.accel_unit()) {
+    case v1::ACCEL_UNIT_UNSPECIFIED:
+    case v1::ACCEL_UNIT_M_S2:
+      s.options.accel_unit = AccelUnit::kMetersPerSecond2;
+      break;
+    case v1::ACCEL_UNIT_G:
+      s.options.accel_unit = AccelUnit::kStandardGravity;
+      break;
+    default:
+      return absl::InvalidArgumentError(
+          absl::StrCat("options.accel_unit: ", o.accel_unit(), " is not a known value"));
+  }
+  s.options.accel_sign = o.accel_sign() == 0 ? 1 : o.accel_sign();
+  if (o.gyro_unit() == v1::ANGLE_UNIT_DEGREES) {
+    s.options.gyro_unit = AngleUnit::kDegrees;
+  } else if (o.gyro_unit() != v1::ANGLE_UNIT_UNSPECIFIED &&
+             o.gyro_unit() != v1::ANGLE_UNIT_RADIANS) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("options.gyro_unit: ", o.gyro_unit(), " is not a known value"));
+  }
+  if (o.pair_tolerance_ns() != 0) s.options.pair_tolerance_ns = o.pair_tolerance_ns();
+  return s;
+}
+
+void FillDetectResponse(const DetectReport& r, v1::DetectResponse* out) {
+  out->Clear();
+  constexpr v1::DetectVerdict kVerdicts[] = {
+      v1::DETECT_VERDICT_CONFIDENT, v1::DETECT_VERDICT_AMBIGUOUS, v1::DETECT_VERDICT_INSUFFICIENT,
+      v1::DETECT_VERDICT_NO_FIT};
+  out->set_verdict(kVerdicts[static_cast<int>(r.verdict)]);
+  out->set_reason(r.reason);
+  for (const DetectCandidate& c : r.candidates) {
+    v1::DetectCandidate* w = out->add_candidates();
+    w->set_spec(c.spec);
+    for (const std::string& e : c.equivalent) w->add_equivalent(e);
+    w->set_score(c.score);
+    w->set_residual_m_s2(c.residual_m_s2);
+    w->set_gravity_m_s2(c.gravity_m_s2);
+    w->set_gyro_rms_rad_s(c.gyro_rms_rad_s);
+    w->set_world_up(c.world_up);
+    for (const std::string& p : c.consistent_presets) w->add_consistent_presets(p);
+    for (const std::string& n : c.notes) w->add_notes(n);
+  }
+  for (const std::string& u : r.undetermined) out->add_undetermined(u);
+  out->set_orientation_samples(static_cast<uint64_t>(r.orientation_samples));
+  out->set_imu_samples(static_cast<uint64_t>(r.imu_samples));
+  out->set_pairs(static_cast<uint64_t>(r.pairs));
+  out->set_saturated(static_cast<uint64_t>(r.saturated));
+  out->set_attitude_range_rad(r.attitude_range_rad);
+  out->set_pair_tolerance_ns(r.pair_tolerance_ns);
+  out->set_readings_tried(static_cast<uint32_t>(r.readings_tried));
 }
 
 void FillStreamSummary(const ConversionSummary& from, v1::StreamSummary* summary) {

@@ -1,17 +1,15 @@
 #include "orient/server/stream_registry.h"
 
-#include "orient/server/convert_stream_reactor.h"
-
 namespace orient::server {
 
-bool StreamRegistry::TryAdd(ConvertStreamReactor* reactor, int limit) {
+bool StreamRegistry::TryAdd(RegisteredCall* reactor, int limit) {
   absl::MutexLock lock(&mu_);
   if (limit > 0 && static_cast<int>(open_.size()) >= limit) return false;
   open_.insert(reactor);
   return true;
 }
 
-void StreamRegistry::Remove(ConvertStreamReactor* reactor) {
+void StreamRegistry::Remove(RegisteredCall* reactor) {
   absl::MutexLock lock(&mu_);
   open_.erase(reactor);
 }
@@ -25,21 +23,21 @@ bool StreamRegistry::WaitUntilEmpty(absl::Time deadline) {
   absl::MutexLock lock(&mu_);
   mu_.AwaitWithDeadline(
       absl::Condition(
-          +[](absl::flat_hash_set<ConvertStreamReactor*>* open) { return open->empty(); }, &open_),
+          +[](absl::flat_hash_set<RegisteredCall*>* open) { return open->empty(); }, &open_),
       deadline);
   return open_.empty();
 }
 
 int StreamRegistry::StopAll(absl::StatusCode code, absl::string_view message) {
   absl::MutexLock lock(&mu_);
-  for (ConvertStreamReactor* reactor : open_) reactor->Stop(code, message);
+  for (RegisteredCall* reactor : open_) reactor->Stop(code, message);
   return static_cast<int>(open_.size());
 }
 
 int StreamRegistry::EndIdle(absl::Time now, absl::Duration timeout) {
   absl::MutexLock lock(&mu_);
   int ended = 0;
-  for (ConvertStreamReactor* reactor : open_) ended += reactor->EndIfIdle(now, timeout) ? 1 : 0;
+  for (RegisteredCall* reactor : open_) ended += reactor->EndIfIdle(now, timeout) ? 1 : 0;
   return ended;
 }
 

@@ -194,7 +194,9 @@ TEST(Detect, TheEurocFlightInEveryConventionWeWriteItIn) {
     // stays along its thrust axis, so a near-identity reading explains it as well as the true
     // one. Detect must then not answer confidently with a wrong reading.
     const DetectReport alone = RunDetect(log, false);
-    if (alone.verdict == Verdict::kConfident) EXPECT_THAT(BestSpellings(alone), Contains(spec));
+    if (alone.verdict == Verdict::kConfident) {
+      EXPECT_THAT(BestSpellings(alone), Contains(spec));
+    }
     // The gyroscope decides it: rates derived from the true reading match it.
     const DetectReport r = RunDetect(log, true);
     EXPECT_EQ(r.verdict, Verdict::kConfident) << r.reason;

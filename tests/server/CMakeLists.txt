@@ -76,6 +76,11 @@ target_compile_definitions(server_record_test PRIVATE
 # Derived angular velocity and mean resampling (docs/conventions.md §9) over the wire, with two
 # real flights (client/examples/data, tests/data).
 orient_server_test(derive_stream_test)
+# Detect (docs/conventions.md §10): a real flight in many requests, malformed requests, limits.
+orient_server_test(detect_test)
+target_compile_definitions(server_detect_test PRIVATE
+  ORIENT_TEST_EXAMPLE_DATA="${PROJECT_SOURCE_DIR}/client/examples/data"
+  ORIENT_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 target_link_libraries(server_derive_stream_test PRIVATE Orient::testing)
 target_compile_definitions(server_derive_stream_test PRIVATE
   ORIENT_TEST_EXAMPLE_DATA="${PROJECT_SOURCE_DIR}/client/examples/data"

@@ -314,28 +314,6 @@ TEST_F(DeriveStreamTest, DescribeListsResampleMethodsAndTheDerivedOption) {
 // Real flights.
 // ---------------------------------------------------------------------------------------
 
-// A CSV with a header line: its first column (integer timestamps above 2^53, read exactly) and
-// every column as doubles.
-struct Csv {
-  std::vector<int64_t> stamps;
-  std::vector<std::vector<double>> rows;
-};
-
-Csv ReadCsv(const std::string& path) {
-  std::ifstream in(path);
-  EXPECT_TRUE(in.good()) << path;
-  Csv csv;
-  std::string line;
-  std::getline(in, line);  // the header
-  while (std::getline(in, line)) {
-    csv.stamps.push_back(std::stoll(line.substr(0, line.find(','))));
-    std::vector<double> row;
-    for (absl::string_view f : absl::StrSplit(line, ',')) row.push_back(std::stod(std::string(f)));
-    csv.rows.push_back(row);
-  }
-  return csv;
-}
-
 // Derives body rates from (t, q) through the server: outputs with their status.
 Outputs DeriveThroughServer(v1::OrientService::Stub* stub, const std::vector<int64_t>& t,
                             const std::vector<double>& q, absl::string_view from,

@@ -1,9 +1,11 @@
 #include "tests/server/test_util.h"
 
+#include <fstream>
 #include <thread>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
 #include "absl/types/span.h"
 
 namespace orient::server_testing {
@@ -120,6 +122,21 @@ StreamRun RunStream(v1::OrientService::Stub* stub,
   reader.join();
   run.status = stream->Finish();
   return run;
+}
+
+Csv ReadCsv(const std::string& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in.good()) << path;
+  Csv csv;
+  std::string line;
+  std::getline(in, line);  // the header
+  while (std::getline(in, line)) {
+    csv.stamps.push_back(std::stoll(line.substr(0, line.find(','))));
+    std::vector<double> row;
+    for (absl::string_view f : absl::StrSplit(line, ',')) row.push_back(std::stod(std::string(f)));
+    csv.rows.push_back(row);
+  }
+  return csv;
 }
 
 }  // namespace orient::server_testing

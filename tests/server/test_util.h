@@ -81,6 +81,14 @@ StreamRun RunStream(v1::OrientService::Stub* stub,
                     const std::vector<v1::ConvertStreamRequest>& requests,
                     absl::Duration timeout = kRpcTimeout);
 
+// A CSV file of numbers after one header line: each row's first field as an integer (a
+// timestamp) and every field as a double. Fails the test if the file cannot be read.
+struct Csv {
+  std::vector<int64_t> stamps;
+  std::vector<std::vector<double>> rows;
+};
+Csv ReadCsv(const std::string& path);
+
 }  // namespace orient::server_testing
 
 #endif  // ORIENT_TESTS_SERVER_TEST_UTIL_H_

@@ -40,12 +40,18 @@ struct DetectInput {
   absl::Span<const double> gyro;  // empty, or 3 per IMU sample, rad/s
 };
 
+enum class AccelUnit : uint8_t { kMetersPerSecond2, kStandardGravity };
+
 struct DetectOptions {
   // The representation as far as the user knows it; absent: every one with value_count values.
   std::optional<Representation> representation;
   // An IMU sample pairs with the orientation sample nearest in time, if within this.
   int64_t pair_tolerance_ns = 10'000'000;
   double gravity = 9.80665;  // m/s²
+  // How the input's IMU values are written; Detect brings them to m/s², +g up, and rad/s.
+  AccelUnit accel_unit = AccelUnit::kMetersPerSecond2;
+  int accel_sign = 1;  // -1: the accelerometer reports +g down at rest (the data cannot tell)
+  AngleUnit gyro_unit = AngleUnit::kRadians;
 };
 
 enum class Verdict : uint8_t { kConfident, kAmbiguous, kInsufficient, kNoFit };
@@ -60,6 +66,7 @@ struct DetectCandidate {
   double gyro_rms_rad_s = 0;            // RMS of derived rate − gyroscope; NaN without one
   std::string world_up;                 // "+z", "-y", …: the axis the mean of R·f points along
   std::vector<std::string> consistent_presets;  // presets whose world has that up axis
+  std::vector<std::string> notes;  // other conventions this reading describes (JPL, …)
 };
 
 struct DetectReport {
@@ -67,12 +74,18 @@ struct DetectReport {
   std::string reason;                       // one sentence: why this verdict
   std::vector<DetectCandidate> candidates;  // best first
   std::vector<std::string> undetermined;    // what the data cannot tell, in words
-  int64_t pairs = 0;                        // IMU samples paired with an orientation
+  int64_t orientation_samples = 0;
+  int64_t imu_samples = 0;
+  int64_t pairs = 0;      // IMU samples paired with an orientation and used
+  int64_t saturated = 0;  // IMU samples left out: an accelerometer axis at its extreme reading
   double attitude_range_rad = 0;  // the largest rotation from the first sample (best reading)
+  int64_t pair_tolerance_ns = 0;  // the tolerance used
+  int readings_tried = 0;
 };
 
 // Errors (kInvalidArgument): shapes that do not match (values not whole samples, times not one
-// per sample, gyroscope not 3 per IMU sample), no representation with value_count values.
+// per sample, gyroscope not 3 per IMU sample), timestamps that decrease, no representation with
+// value_count values, an accel_sign other than ±1, a negative pair tolerance.
 absl::StatusOr<DetectReport> Detect(const DetectInput& input, const DetectOptions& options);
 
 }  // namespace orient

@@ -73,7 +73,8 @@
 namespace orient::server {
 
 class ConvertStreamReactor final
-    : public grpc::ServerBidiReactor<v1::ConvertStreamRequest, v1::ConvertStreamResponse> {
+    : public grpc::ServerBidiReactor<v1::ConvertStreamRequest, v1::ConvertStreamResponse>,
+      public RegisteredCall {
  public:
   // What the reactor shares with the service, which owns all of it and must outlive the call.
   struct Shared {
@@ -90,12 +91,12 @@ class ConvertStreamReactor final
   // Stops the stream: no further read; the request being converted, if any, and every queued
   // response are still written; then the call finishes with `code` and `message`. Safe from
   // any thread, any number of times; a stream already ending keeps its first status.
-  void Stop(absl::StatusCode code, absl::string_view message);
+  void Stop(absl::StatusCode code, absl::string_view message) override;
 
   // Ends the stream, as Stop with DEADLINE_EXCEEDED, if nothing was read or written since
   // `now - timeout` and no conversion is running; a stream blocked writing to a client that
   // does not read is cancelled. Returns true if it ended the stream. Safe from any thread.
-  bool EndIfIdle(absl::Time now, absl::Duration timeout);
+  bool EndIfIdle(absl::Time now, absl::Duration timeout) override;
 
   void OnReadDone(bool ok) override;
   void OnWriteDone(bool ok) override;

@@ -39,8 +39,8 @@ class Family;
 namespace orient::server {
 
 // The RPCs of orient.v1.OrientService, as the `method` label spells them.
-enum class Rpc { kConvert = 0, kConvertStream, kDescribe };
-inline constexpr int kRpcCount = 3;
+enum class Rpc { kConvert = 0, kConvertStream, kDescribe, kDetect };
+inline constexpr int kRpcCount = 4;
 absl::string_view RpcName(Rpc rpc);
 
 class Metrics {
@@ -61,6 +61,9 @@ class Metrics {
   // whose life is the client's, pass absl::ZeroDuration(): it is not observed).
   void RecordRpcEnd(Rpc rpc, absl::StatusCode code, absl::Duration latency);
 
+  // A Detect call answered, over this many samples of each kind.
+  void RecordDetect(int64_t orientation_samples, int64_t imu_samples);
+
   void StreamOpened();
   void StreamClosed();
 
@@ -79,6 +82,9 @@ class Metrics {
   prometheus::Counter* derived_unavailable_ = nullptr;
   std::array<prometheus::Histogram*, kRpcCount> batch_samples_;
   std::array<prometheus::Histogram*, kRpcCount> rpc_duration_;  // [kConvertStream] unused
+  // Detect calls' samples, the orientation's and the IMU's.
+  prometheus::Counter* detect_orientation_samples_ = nullptr;
+  prometheus::Counter* detect_imu_samples_ = nullptr;
   prometheus::Histogram* stream_message_duration_;
   prometheus::Gauge* active_streams_;
 };

@@ -7,11 +7,11 @@
 //
 // Each handler is a few lines: it authenticates the call, hands a unary Convert to ConvertCall
 // (convert_call.h) — inline for a small batch, on the WorkQueue otherwise — and finishes with
-// ToGrpcStatus. A stream is a ConvertStreamReactor. Both read their converters from one
-// ConverterCache. The service must outlive the grpc::Server it is registered with
-// (destroy it after Server::Wait returns).
+// ToGrpcStatus. A stream is a ConvertStreamReactor, a Detect call a DetectReactor. Both read their
+// converters from one ConverterCache. The service must outlive the grpc::Server it is registered
+// with (destroy it after Server::Wait returns).
 //
-// With RequireTokens, every call (Convert, ConvertStream, Describe) first checks its bearer
+// With RequireTokens, every call (Convert, ConvertStream, Describe, Detect) first checks its bearer
 // token and fails with UNAUTHENTICATED, converting nothing, when it is missing or wrong. Other
 // services on the same server (health, reflection) are not affected.
 #ifndef ORIENT_SERVER_ORIENT_SERVICE_H_
@@ -54,6 +54,8 @@ class OrientService final : public v1::OrientService::CallbackService {
   grpc::ServerUnaryReactor* Describe(grpc::CallbackServerContext* context,
                                      const v1::DescribeRequest* request,
                                      v1::DescribeResponse* response) override;
+  grpc::ServerReadReactor<v1::DetectRequest>* Detect(grpc::CallbackServerContext* context,
+                                                     v1::DetectResponse* response) override;
 
   // Waits until every stream has ended or `deadline` passes; true if none is open.
   bool WaitForStreams(absl::Time deadline) { return streams_.WaitUntilEmpty(deadline); }

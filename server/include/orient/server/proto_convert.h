@@ -18,11 +18,13 @@
 #include "absl/strings/string_view.h"
 #include "absl/types/span.h"
 #include "orient/core/convert.h"
+#include "orient/core/detect.h"
 #include "orient/core/euler.h"
 #include "orient/core/output.h"
 #include "orient/core/spec.h"
 #include "orient/core/stream.h"
 #include "orient/v1/convert.pb.h"
+#include "orient/v1/detect.pb.h"
 #include "orient/v1/spec.pb.h"
 
 namespace orient::server {
@@ -55,6 +57,17 @@ v1::SampleErrorCode SampleErrorCodeToProto(SampleError error);
 // Returns the core options of a wire StreamOptions. Errors (kInvalidArgument) are the core's
 // under "options": "options.resample_hz: -5 is not 0 (off) or a rate in (0, 1e9] Hz".
 absl::StatusOr<StreamOptions> StreamOptionsFromProto(const v1::StreamOptions& options);
+
+// The core options of a wire DetectOptions, and the orientation's value count (the
+// representation's, or value_count for auto). Errors (kInvalidArgument) name the field under
+// "options": "options.value_count: 5 values, but quat holds 4".
+struct DetectSetup {
+  DetectOptions options;
+  int value_count = 0;
+};
+absl::StatusOr<DetectSetup> DetectOptionsFromProto(const v1::DetectOptions& options);
+// Writes the core's report into `response` (cleared first).
+void FillDetectResponse(const DetectReport& report, v1::DetectResponse* response);
 
 // Fills `summary` (cleared first) with the counts of a stream.
 void FillStreamSummary(const ConversionSummary& from, v1::StreamSummary* summary);

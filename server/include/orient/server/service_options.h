@@ -13,9 +13,12 @@ struct ServiceOptions {
   int max_batch = 65536;
   // The largest message received or sent, in bytes (gRPC's own default is 4 MiB).
   int64_t max_message_bytes = 16 << 20;
-  // The most ConvertStreams open at once, over all connections; one more is refused with
-  // RESOURCE_EXHAUSTED. 0: no limit.
+  // The most ConvertStream and Detect calls open at once, over all connections; one more is refused
+  // with RESOURCE_EXHAUSTED. 0: no limit.
   int max_streams = 4096;
+  // The most orientation samples, and the most IMU samples, one Detect call may send: the
+  // call holds its whole log (about 80 + 56 bytes a sample of each at most) until it answers.
+  int64_t max_detect_samples = 1'000'000;
   // A stream that makes no progress (no request read, no response written) for this long is
   // ended with DEADLINE_EXCEEDED. Zero: never.
   absl::Duration stream_idle_timeout = absl::Minutes(10);

@@ -1,4 +1,5 @@
-// StreamRegistry: the open ConvertStream reactors, so that shutdown can reach them.
+// StreamRegistry: the open long calls (ConvertStream and Detect reactors), so that shutdown and
+// the idle sweep can reach them, and --max_streams can count them.
 //
 //   registry.TryAdd(reactor, limit); // in the reactor's constructor; false past the limit
 //   registry.Remove(reactor);        // in its OnDone, just before `delete this`
@@ -21,14 +22,25 @@
 
 namespace orient::server {
 
-class ConvertStreamReactor;
+// A call the registry can stop. Both methods are safe from any thread, under the registry lock.
+class RegisteredCall {
+ public:
+  // No further read; what was read is answered; then the call finishes with `code`.
+  virtual void Stop(absl::StatusCode code, absl::string_view message) = 0;
+  // Ends the call, as Stop with DEADLINE_EXCEEDED, if it made no progress since now − timeout;
+  // returns whether it did.
+  virtual bool EndIfIdle(absl::Time now, absl::Duration timeout) = 0;
+
+ protected:
+  ~RegisteredCall() = default;
+};
 
 class StreamRegistry {
  public:
-  // Registers `reactor` unless `limit` (> 0) streams are open already; returns whether it did.
-  bool TryAdd(ConvertStreamReactor* reactor, int limit);
-  void Add(ConvertStreamReactor* reactor) { TryAdd(reactor, 0); }
-  void Remove(ConvertStreamReactor* reactor);
+  // Registers `reactor` unless `limit` (> 0) calls are open already; returns whether it did.
+  bool TryAdd(RegisteredCall* reactor, int limit);
+  void Add(RegisteredCall* reactor) { TryAdd(reactor, 0); }
+  void Remove(RegisteredCall* reactor);
 
   // Returns a new stream id (1, 2, …) for the logs.
   int64_t NextId();
@@ -37,18 +49,18 @@ class StreamRegistry {
   bool WaitUntilEmpty(absl::Time deadline);
 
   // Asks every open stream to stop reading, answer what it has read, and finish with `status`
-  // (see ConvertStreamReactor::Stop). Returns how many were asked. Does not wait.
+  // (RegisteredCall::Stop). Returns how many were asked. Does not wait.
   int StopAll(absl::StatusCode code, absl::string_view message);
 
   // Ends every stream that has made no progress since `now - timeout`
-  // (ConvertStreamReactor::EndIfIdle). Returns how many.
+  // (RegisteredCall::EndIfIdle). Returns how many.
   int EndIdle(absl::Time now, absl::Duration timeout);
 
   int size();
 
  private:
   absl::Mutex mu_;
-  absl::flat_hash_set<ConvertStreamReactor*> open_ ABSL_GUARDED_BY(mu_);
+  absl::flat_hash_set<RegisteredCall*> open_ ABSL_GUARDED_BY(mu_);
   int64_t next_id_ ABSL_GUARDED_BY(mu_) = 0;
 };
 
