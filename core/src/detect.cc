@@ -21,8 +21,15 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kStandardGravityM_S2 = 9.80665;
 constexpr int kFingerprintSamples = 256;
-constexpr int64_t kMinPairs = 50;  // fewer paired samples: insufficient  // samples compared to
-                                   // tell equivalent readings apart
+constexpr int64_t kMinPairs = 50;
+constexpr size_t kGyroPairs = 20000;  // pairs the gyroscope misfit is taken over, at most
+// The verdict's thresholds (docs/conventions.md §10).
+constexpr double kMinRange = 0.2;       // rad: a log that turns less cannot decide
+constexpr double kMaxResidual = 0.25;   // × g: more wander, or a mean further off g, fits not
+constexpr double kMaxGyroMisfit = 0.3;  // rad/s
+constexpr double kConfidentRatio =
+    2;  // the runner-up's score over the best's  // fewer paired samples: insufficient  // samples
+        // compared to tell equivalent readings apart
 
 // Every reading the grammar can express for the representations asked about.
 std::vector<Spec> Readings(const std::optional<Representation>& asked, int value_count) {
@@ -100,7 +107,11 @@ double GyroMisfit(const std::vector<double>& q, const std::vector<SampleStatus>&
                   const DetectInput& in, const std::vector<Pair>& pairs) {
   double sum = 0;
   int64_t n = 0;
-  for (const Pair& p : pairs) {
+  // Every pair of a short log, evenly spread ones of a long log: the RMS of kGyroPairs
+  // differences is as telling, and the rate estimate is the costliest step per reading.
+  const size_t stride = std::max<size_t>(1, (pairs.size() + kGyroPairs - 1) / kGyroPairs);
+  for (size_t j = 0; j < pairs.size(); j += stride) {
+    const Pair& p = pairs[j];
     const size_t i = p.orientation;
     if (i == 0 || i + 1 >= st.size() || !st[i - 1].ok() || !st[i].ok() || !st[i + 1].ok()) {
       continue;
@@ -119,56 +130,81 @@ double GyroMisfit(const std::vector<double>& q, const std::vector<SampleStatus>&
   return n > 0 ? std::sqrt(sum / static_cast<double>(n)) : kNaN;
 }
 
-Fit FitReading(const Spec& spec, const DetectInput& in, const std::vector<Pair>& pairs, double g) {
+// Buffers every reading reuses: a long log's are megabytes, and fresh ones per reading cost
+// more in page faults than the arithmetic.
+struct Workspace {
+  std::vector<double> q;
+  std::vector<SampleStatus> status;
+  std::vector<double> world;  // R·f of each usable pair
+};
+
+// The mean and RMS spread of R·f over the pairs whose orientation converted.
+void FitGravity(const DetectInput& in, const std::vector<Pair>& pairs, Workspace* ws, Fit* fit) {
+  ws->world.clear();
+  for (const Pair& p : pairs) {
+    if (!ws->status[p.orientation].ok()) continue;
+    double w[3];
+    Rotate(&ws->q[4 * p.orientation], &in.accel[3 * p.imu], w);
+    ws->world.insert(ws->world.end(), w, w + 3);
+    for (int k = 0; k < 3; ++k) fit->mean[k] += w[k];
+  }
+  const size_t m = ws->world.size() / 3;
+  if (m == 0) return;
+  for (double& c : fit->mean) c /= static_cast<double>(m);
+  double ss = 0;
+  for (size_t i = 0; i < m; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      const double d = ws->world[3 * i + k] - fit->mean[k];
+      ss += d * d;
+    }
+  }
+  fit->residual = std::sqrt(ss / static_cast<double>(m));
+  fit->gravity = std::sqrt(fit->mean[0] * fit->mean[0] + fit->mean[1] * fit->mean[1] +
+                           fit->mean[2] * fit->mean[2]);
+}
+
+// The attitude range from the first good sample, and the fingerprint of spread samples.
+void FitRange(const Workspace& ws, Fit* fit) {
+  const size_t n = ws.status.size();
+  size_t first = 0;
+  while (first < n && !ws.status[first].ok()) ++first;
+  const size_t step = std::max<size_t>(1, n / kFingerprintSamples);
+  double min_dot = 1;
+  for (size_t i = first; i < n; ++i) {
+    if (!ws.status[i].ok()) continue;
+    const double* a = &ws.q[4 * first];
+    const double* b = &ws.q[4 * i];
+    min_dot = std::min(min_dot, std::fabs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]));
+    if ((i - first) % step == 0) {
+      const double s = b[0] < 0 ? -1.0 : 1.0;
+      for (int k = 0; k < 4; ++k) fit->fingerprint.push_back(s * b[k]);
+    }
+  }
+  fit->range = 2 * std::acos(std::min(1.0, min_dot));
+}
+
+Fit FitReading(const Spec& spec, const DetectInput& in, const std::vector<Pair>& pairs, double g,
+               Workspace* ws) {
   Fit fit;
   fit.spec = spec;
   fit.text = FormatSpec(spec);
   absl::StatusOr<Converter> c = Converter::Create(spec, Spec());
   const size_t n = in.orientation.size() / static_cast<size_t>(in.value_count);
-  std::vector<double> q(4 * n);
-  std::vector<SampleStatus> st(n);
-  if (!c.ok() || !c->ConvertBatch(in.orientation, absl::MakeSpan(q), absl::MakeSpan(st)).ok()) {
+  ws->q.resize(4 * n);
+  ws->status.resize(n);
+  if (!c.ok() ||
+      !c->ConvertBatch(in.orientation, absl::MakeSpan(ws->q), absl::MakeSpan(ws->status)).ok()) {
     return fit;
   }
-  std::vector<double> fw;
-  fw.reserve(3 * pairs.size());
-  for (const Pair& p : pairs) {
-    if (!st[p.orientation].ok()) continue;
-    double w[3];
-    Rotate(&q[4 * p.orientation], &in.accel[3 * p.imu], w);
-    fw.insert(fw.end(), w, w + 3);
-  }
-  const size_t m = fw.size() / 3;
+  FitGravity(in, pairs, ws, &fit);
+  const size_t m = ws->world.size() / 3;
   if (m < pairs.size() * 9 / 10 || m == 0) return fit;  // most samples unreadable this way
-  for (size_t i = 0; i < m; ++i) {
-    for (int k = 0; k < 3; ++k) fit.mean[k] += fw[3 * i + k] / static_cast<double>(m);
-  }
-  double ss = 0;
-  for (size_t i = 0; i < m; ++i) {
-    for (int k = 0; k < 3; ++k) ss += (fw[3 * i + k] - fit.mean[k]) * (fw[3 * i + k] - fit.mean[k]);
-  }
-  fit.residual = std::sqrt(ss / static_cast<double>(m));
-  fit.gravity =
-      std::sqrt(fit.mean[0] * fit.mean[0] + fit.mean[1] * fit.mean[1] + fit.mean[2] * fit.mean[2]);
   fit.score = fit.residual / g;
   if (!in.gyro.empty()) {
-    fit.gyro_rms = GyroMisfit(q, st, in, pairs);
+    fit.gyro_rms = GyroMisfit(ws->q, ws->status, in, pairs);
     if (!std::isnan(fit.gyro_rms)) fit.score += fit.gyro_rms;  // rad/s: comparable weight
   }
-  size_t first = 0;
-  while (first < n && !st[first].ok()) ++first;
-  const size_t step = std::max<size_t>(1, n / kFingerprintSamples);
-  for (size_t i = first; i < n; ++i) {
-    if (!st[i].ok()) continue;
-    const double* a = &q[4 * first];
-    const double* b = &q[4 * i];
-    const double dot = std::fabs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]);
-    fit.range = std::max(fit.range, 2 * std::acos(std::min(1.0, dot)));
-    if ((i - first) % step == 0) {
-      const double s = b[0] < 0 ? -1.0 : 1.0;
-      for (int k = 0; k < 4; ++k) fit.fingerprint.push_back(s * b[k]);
-    }
-  }
+  FitRange(*ws, &fit);
   fit.usable = true;
   return fit;
 }
@@ -335,10 +371,41 @@ DetectCandidate ToCandidate(Group g) {
   return c;
 }
 
-// The verdict from the ranked candidates (see the header).
+// Why no reading fits, with a hint when the mean looks like a unit mix-up.
+std::string NoFitReason(const Fit& best, double g) {
+  std::string hint;
+  if (std::fabs(best.gravity - 1) < 0.25) {
+    hint = "; a mean near 1 suggests an accelerometer in g (accel_unit g)";
+  } else if (std::fabs(best.gravity - g * g) < 0.25 * g * g) {
+    hint = "; a mean near g^2 suggests m/s^2 read as g";
+  } else if (!std::isnan(best.gyro_rms) && best.gyro_rms > kMaxGyroMisfit) {
+    hint =
+        "; the gyroscope disagrees with every reading (deg/s read as rad/s, or an IMU on "
+        "another body?)";
+  }
+  return absl::StrFormat(
+      "no reading explains the data: the best, '%s', leaves %.2f m/s^2 of wander and a mean of "
+      "%.2f m/s^2 (g = %.2f)%s%s",
+      best.text, best.residual, best.gravity, g,
+      std::isnan(best.gyro_rms) ? ""
+                                : absl::StrFormat(", gyroscope misfit %.3f rad/s", best.gyro_rms),
+      hint);
+}
+
+// The verdict from the ranked candidates (docs/conventions.md §10). A log whose values do not
+// change is constant under every reading. When the best reading barely turns a log that others
+// turn, either the log barely turns (degrees read as radians turn it, and fit far worse) or the
+// best is a degenerate reading (a quaternion's values read as an axis and an angle in degrees)
+// that explains a specific force held along one body axis as well as the true reading does.
 void Judge(const std::vector<Group>& groups, double g, DetectReport* r) {
   const Fit& best = groups.front().best;
   const Fit* second = groups.size() > 1 ? &groups[1].best : nullptr;
+  const Fit* turning = nullptr;  // the best reading that turns the log
+  double max_range = 0;
+  for (const Group& group : groups) {
+    max_range = std::max(max_range, group.best.range);
+    if (turning == nullptr && group.best.range >= kMinRange) turning = &group.best;
+  }
   if (r->pairs < kMinPairs) {
     r->verdict = Verdict::kInsufficient;
     r->reason = absl::StrCat("only ", r->pairs, " IMU samples pair with an orientation",
@@ -346,23 +413,31 @@ void Judge(const std::vector<Group>& groups, double g, DetectReport* r) {
                                                              " with a saturated accelerometer "
                                                              "axis are left out")
                                               : "");
-  } else if (best.range < 0.2) {
+  } else if (max_range < kMinRange) {
     r->verdict = Verdict::kInsufficient;
     r->reason = absl::StrFormat(
-        "the attitude changes by %.1f deg at most: every reading explains a log that barely "
-        "turns",
-        best.range * internal::kDegPerRad);
-  } else if (best.residual > 0.25 * g || std::fabs(best.gravity - g) > 0.25 * g ||
-             (!std::isnan(best.gyro_rms) && best.gyro_rms > 0.3)) {
+        "the attitude changes by %.1f deg at most under any reading: every reading explains a "
+        "log that barely turns",
+        max_range * internal::kDegPerRad);
+  } else if (best.residual > kMaxResidual * g || std::fabs(best.gravity - g) > kMaxResidual * g ||
+             (!std::isnan(best.gyro_rms) && best.gyro_rms > kMaxGyroMisfit)) {
     r->verdict = Verdict::kNoFit;
+    r->reason = NoFitReason(best, g);
+  } else if (best.range < kMinRange && turning->score >= kConfidentRatio * best.score) {
+    r->verdict = Verdict::kInsufficient;
     r->reason = absl::StrFormat(
-        "no reading explains the data: the best leaves %.2f m/s^2 of wander and a mean of %.2f "
-        "m/s^2 (g = %.2f)%s",
-        best.residual, best.gravity, g,
-        std::isnan(best.gyro_rms)
-            ? ""
-            : absl::StrFormat(", gyroscope misfit %.3f rad/s", best.gyro_rms));
-  } else if (second != nullptr && second->score < 2 * best.score) {
+        "the readings that fit barely turn the body (%.1f deg under the best, '%s'): every one "
+        "of them explains a log that barely turns",
+        best.range * internal::kDegPerRad, best.text);
+  } else if (best.range < kMinRange) {
+    r->verdict = Verdict::kAmbiguous;
+    r->reason = absl::StrFormat(
+        "the best reading, '%s', barely turns the body (%.1f deg), which explains any specific "
+        "force that stays along one body axis; '%s' turns it and fits %.2f times worse%s",
+        best.text, best.range * internal::kDegPerRad, turning->text,
+        turning->score / std::max(best.score, 1e-300),
+        std::isnan(best.gyro_rms) ? ": a gyroscope would decide" : "");
+  } else if (second != nullptr && second->score < kConfidentRatio * best.score) {
     r->verdict = Verdict::kAmbiguous;
     r->reason = absl::StrCat("'", best.text, "' and '", second->text,
                              "' fit almost equally well: the log cannot tell them apart");
@@ -421,8 +496,9 @@ absl::StatusOr<DetectReport> Detect(const DetectInput& input, const DetectOption
   }
   report.pairs = static_cast<int64_t>(pairs.size());
   std::vector<Fit> fits;
+  Workspace ws;
   for (const Spec& s : readings) {
-    Fit f = FitReading(s, in, pairs, options.gravity);
+    Fit f = FitReading(s, in, pairs, options.gravity, &ws);
     if (f.usable) fits.push_back(std::move(f));
   }
   if (fits.empty()) {

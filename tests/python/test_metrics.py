@@ -67,6 +67,7 @@ def test_metric_names_follow_prometheus_conventions(server):
         "orient_samples_total": "counter",
         "orient_sample_errors_total": "counter",
         "orient_derived_outputs_total": "counter",
+        "orient_detect_samples_total": "counter",
         "orient_batch_samples": "histogram",
         "orient_rpc_duration_seconds": "histogram",
         "orient_stream_message_duration_seconds": "histogram",
@@ -162,6 +163,26 @@ def test_derived_outputs_are_counted_by_estimate(server):
     m = wait_for(server, 'orient_derived_outputs_total{estimate="one_sided"}', 1)
     assert m['orient_derived_outputs_total{estimate="one_sided"}'] == 1
     assert m['orient_derived_outputs_total{estimate="unavailable"}'] == 3
+
+
+def test_detect_calls_are_counted(server):
+    """docs/conventions.md §10: an answered Detect counts its samples of each kind and one OK
+    call."""
+    m = server.metrics()
+    assert m['orient_detect_samples_total{kind="orientation"}'] == 0
+    t = np.arange(60, dtype=np.int64) * 10_000_000
+    angle = np.linspace(0, 1.5, len(t))
+    q = np.column_stack([np.cos(angle / 2), np.sin(angle / 2), np.zeros(len(t)), np.zeros(len(t))])
+    accel = np.column_stack([np.zeros(len(t)), 9.8 * np.sin(angle), 9.8 * np.cos(angle)])
+    with orient.Client(server.address, timeout=30) as client:
+        client.detect(q, t, accel[:50], t[:50], representation="quat")
+        with pytest.raises(orient.InvalidArgumentError):
+            client.detect(q[:, :3], t, accel, t, representation="quat")
+    m = wait_for(server, 'orient_rpcs_total{code="OK",method="Detect"}', 1)
+    assert m['orient_rpcs_total{code="OK",method="Detect"}'] == 1
+    assert m['orient_detect_samples_total{kind="orientation"}'] == 60
+    assert m['orient_detect_samples_total{kind="imu"}'] == 50
+    assert m['orient_rpc_duration_seconds_count{method="Detect"}'] >= 1
 
 
 def test_stream_ended_by_a_bad_spec_is_counted_by_its_code(server):

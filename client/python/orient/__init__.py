@@ -6,16 +6,17 @@
 array([[90.,  0.,  0.]])
 
 The public API: :class:`Client` (``convert``, ``convert_records``, ``conversion``, ``stream``,
-``describe``, ``health``), the result types :class:`StreamResult` (with :class:`Gap` and
-:class:`StreamSummary` for streams with ``continuous`` / ``resample_hz`` / ``max_gap_s``),
-:class:`RecordResult`, :class:`SampleError`, :class:`ConversionInfo`, :class:`Batch`, a
-record's :class:`Items` by label or index and their :class:`RecordItem` layout
-(docs/conventions.md §8),
-and the errors, all :class:`OrientError` carrying the gRPC status code and the server's
-message. Conventions: docs/conventions.md.
+``detect``, ``describe``, ``health``), the result types :class:`StreamResult` (with
+:class:`Gap` and :class:`StreamSummary` for streams with ``continuous`` / ``resample_hz`` /
+``max_gap_s``), :class:`RecordResult`, :class:`SampleError`, :class:`ConversionInfo`,
+:class:`Batch`, a record's :class:`Items` by label or index and their :class:`RecordItem`
+layout (docs/conventions.md §8), :class:`DetectResult` with its :class:`DetectCandidate`
+(docs/conventions.md §10), and the errors, all :class:`OrientError` carrying the gRPC status
+code and the server's message. Conventions: docs/conventions.md.
 """
 
 from orient.client import Client
+from orient.detect import DetectCandidate, DetectResult
 from orient.errors import (
     BadSamplesError,
     CancelledError,
@@ -53,6 +54,8 @@ __all__ = [
     "StreamResult",
     "StreamSummary",
     "Gap",
+    "DetectResult",
+    "DetectCandidate",
     "OrientError",
     "InvalidArgumentError",
     "BadSamplesError",

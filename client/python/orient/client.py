@@ -41,7 +41,9 @@ from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
 from numpy.typing import ArrayLike
 
 from orient import _wire
+from orient import detect as _detect
 from orient._proto import convert_pb2, describe_pb2, orient_service_pb2_grpc
+from orient.detect import DetectResult
 from orient.errors import (
     BadSamplesError,
     DataLossError,
@@ -76,8 +78,8 @@ class Client:
     and every new stream goes to the next one that is connected and reports SERVING through
     gRPC health, so a server shutting down is skipped). A stream stays on the server it
     started on. ``timeout`` is the deadline in seconds of each unary call (:meth:`convert`
-    chunk, :meth:`describe`, :meth:`health`); None means no deadline. :meth:`convert` sends
-    at most ``batch_size`` samples per call.
+    chunk, :meth:`describe`, :meth:`health`, the whole of :meth:`detect`); None means no
+    deadline. :meth:`convert` sends at most ``batch_size`` samples per call.
 
     Security (orientd ``--tls_cert``, ``--tls_client_ca``, ``--auth_token_file``):
 
@@ -328,6 +330,69 @@ class Client:
         the Euler sequences, options, units, frame letters and presets (with their triads),
         the server's limits and tolerances, and its version (an orient.v1 DescribeResponse)."""
         return self._unary(self._stub.Describe, describe_pb2.DescribeRequest())
+
+    def detect(
+        self,
+        orientation: ArrayLike,
+        orientation_times_ns: ArrayLike,
+        accel: ArrayLike,
+        imu_times_ns: ArrayLike,
+        gyro: Optional[ArrayLike] = None,
+        *,
+        representation: str = "auto",
+        accel_unit: str = "m_s2",
+        accel_sign: int = 1,
+        gyro_unit: str = "rad",
+        pair_tolerance_ns: Optional[int] = None,
+        batch_size: int = 8192,
+    ) -> DetectResult:
+        """Asks the server which convention a log's orientations are in, from the log itself
+        (docs/conventions.md §10), and returns its :class:`DetectResult`: a verdict
+        (``"confident"``, ``"ambiguous"``, ``"insufficient"``, ``"no_fit"``), the ranked
+        candidates (``result.best.spec`` is the ``from`` spec to use, without a frame) and what
+        the data cannot tell.
+
+        ``orientation``: (N, k) samples; ``orientation_times_ns``: N integer nanoseconds.
+        ``accel``: (M, 3) specific force, +g up at rest, in the IMU's axes; ``gyro``: (M, 3)
+        or None; ``imu_times_ns``: M integer nanoseconds on the orientation's clock. The two
+        streams need not share timestamps: the server pairs each IMU sample with the nearest
+        orientation within ``pair_tolerance_ns`` (None: the server's default, 10 ms).
+        ``representation``: what the orientation is as far as you know it — ``"quat"``,
+        ``"euler"``, ``"ypr"``, ``"rpy"``, ``"matrix"``, ``"axisangle"``, ``"rotvec"``,
+        ``"mrp"`` — or ``"auto"`` (every one with k values); the order, sequence, unit and
+        ``passive`` are what is detected. ``accel_unit``: ``"m_s2"`` or ``"g"``;
+        ``accel_sign``: -1 for an API that reports +g down at rest (the data cannot reveal
+        that sign: it reads as the opposite up axis); ``gyro_unit``: ``"rad"`` or ``"deg"``
+        (per second).
+
+        The log goes as one client-streaming call, ``batch_size`` samples a request,
+        orientation and IMU samples interleaved by time, so that a log of any length fits the
+        message limit (the server's own limit is Describe's ``max_detect_samples``). The
+        client's ``timeout`` is the whole call's deadline.
+
+        Raises :class:`InvalidArgumentError` (a ValueError) naming the argument for a bad
+        shape, dtype or option before anything is sent, and for what the server refuses (a
+        value count the representation does not have, timestamps that decrease); the other
+        errors of the client as for every call.
+        """
+        self._check_open()
+        if isinstance(batch_size, bool) or not isinstance(batch_size, (int, np.integer)) or (
+            batch_size < 1
+        ):
+            raise invalid_argument(f"batch_size={batch_size!r} must be an integer of at least 1")
+        log = _detect.check_log(
+            orientation, orientation_times_ns, accel, imu_times_ns, gyro, representation,
+            accel_unit, accel_sign, gyro_unit, pair_tolerance_ns,
+        )
+        try:
+            response = self._stub.Detect(
+                _detect.requests(log, int(batch_size)),
+                timeout=self._timeout,
+                metadata=self._metadata,
+            )
+        except grpc.RpcError as e:
+            raise from_rpc_error(e) from None
+        return _detect.result(response)
 
     def health(self, service: str = "") -> str:
         """Returns the server's serving status from grpc.health.v1, e.g. ``"SERVING"`` or
