@@ -392,6 +392,22 @@ std::string NoFitReason(const Fit& best, double g) {
       hint);
 }
 
+// "'a', 'b' and 'c'": the candidates scoring under `limit` (at most four, then a count).
+std::string Within(const std::vector<Group>& groups, double limit) {
+  std::vector<std::string> names;
+  size_t n = 0;
+  while (n < groups.size() && groups[n].best.score < limit) ++n;
+  for (size_t i = 0; i < std::min<size_t>(n, 4); ++i) {
+    names.push_back(absl::StrCat("'", groups[i].best.text, "'"));
+  }
+  if (n > 4) names.push_back(absl::StrCat(n - 4, " more"));
+  std::string out = names[0];
+  for (size_t i = 1; i < names.size(); ++i) {
+    out += absl::StrCat(i + 1 == names.size() ? " and " : ", ", names[i]);
+  }
+  return out;
+}
+
 // The verdict from the ranked candidates (docs/conventions.md §10). A log whose values do not
 // change is constant under every reading. When the best reading barely turns a log that others
 // turn, either the log barely turns (degrees read as radians turn it, and fit far worse) or the
@@ -439,8 +455,8 @@ void Judge(const std::vector<Group>& groups, double g, DetectReport* r) {
         std::isnan(best.gyro_rms) ? ": a gyroscope would decide" : "");
   } else if (second != nullptr && second->score < kConfidentRatio * best.score) {
     r->verdict = Verdict::kAmbiguous;
-    r->reason = absl::StrCat("'", best.text, "' and '", second->text,
-                             "' fit almost equally well: the log cannot tell them apart");
+    r->reason = absl::StrCat(Within(groups, kConfidentRatio * best.score),
+                             " fit almost equally well: the log cannot tell them apart");
   } else {
     r->verdict = Verdict::kConfident;
     r->reason = second == nullptr ? "only one reading fits"
