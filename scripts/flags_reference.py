@@ -110,6 +110,7 @@ ORIENTD_GROUPS: Tuple[Group, ...] = (
         (
             "max_streams",
             "stream_idle_timeout",
+            "max_detect_samples",
             "max_streams_per_connection",
             "max_metadata_bytes",
             "keepalive_time",
@@ -176,6 +177,13 @@ CLI_INTROS: Dict[str, str] = {
         "CSV in, CSV out, through one `ConvertStream`. `--continuous`, `--resample_hz` and "
         "`--max_gap` are the stream's options, the last two with `--time_column` "
         "([conventions.md](conventions.md#7-streams-continuous-timestamps-and-resampling))."
+    ),
+    "detect": (
+        "The log goes to the server in one `Detect` call, which tries every reading of the "
+        "orientations ([conventions.md §10](conventions.md#10-detect-which-convention-a-log-is-in-from-the-log-itself)). Columns are header names "
+        "or 0-based indices; each file's time is its first column in ns unless "
+        "`--orientation_time`/`--imu_time` and their units say otherwise. Any verdict exits 0: "
+        "a script tests the verdict."
     ),
     "describe": (
         "The limits it prints are orientd's `--max_batch`, `--max_message_bytes`, "

@@ -3,6 +3,9 @@
 add_library(orient_cli_lib
   src/convert_command.cc
   src/csv.cc
+  src/csv_columns.cc
+  src/detect_command.cc
+  src/detect_output.cc
   src/time_column.cc
   src/info_commands.cc
 )

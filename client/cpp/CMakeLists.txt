@@ -4,6 +4,7 @@
 
 add_library(orient_client
   src/convert_stream.cc
+  src/detect.cc
   src/orient_client.cc
   src/status.cc
 )

@@ -11,7 +11,8 @@ target_compile_definitions(orient_client_testing PUBLIC
   ORIENT_TEST_ORIENTD="$<TARGET_FILE:orientd>"
   ORIENT_TEST_CLI="$<TARGET_FILE:orient_cli>"
   ORIENT_TEST_SENSOR_LOG="$<TARGET_FILE:orient_sensor_log>"
-  ORIENT_TEST_EXAMPLE_DATA="${PROJECT_SOURCE_DIR}/client/examples/data")
+  ORIENT_TEST_EXAMPLE_DATA="${PROJECT_SOURCE_DIR}/client/examples/data"
+  ORIENT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 add_dependencies(orient_client_testing orientd orient_cli orient_sensor_log)
 target_link_libraries(orient_client_testing
   PUBLIC absl::status absl::statusor absl::strings absl::time GTest::gtest
@@ -37,3 +38,7 @@ orient_client_test(time_column_test)
 orient_client_test(record_cli_test)
 # Derived items and mean resampling (docs/conventions.md §9) through the CLI.
 orient_client_test(derive_cli_test)
+# Detect (docs/conventions.md §10): the C++ client's call, and `orient detect` on real logs.
+orient_client_test(detect_client_test)
+orient_client_test(detect_cli_test)
+orient_client_test(csv_columns_test)

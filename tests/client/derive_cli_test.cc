@@ -129,13 +129,9 @@ class DeriveCliTest : public ::testing::Test {
     server_ = *std::move(server);
   }
 
-  ProcessResult Cli(const std::string& command, std::vector<std::string> flags,
+  ProcessResult Cli(const std::string& command, const std::vector<std::string>& flags,
                     const std::string& input = "") {
-    std::vector<std::string> argv = {kOrientCliPath, command, "--server=" + server_->address()};
-    argv.insert(argv.end(), flags.begin(), flags.end());
-    ProcessResult r = RunProcess(argv, input);
-    EXPECT_FALSE(r.timed_out) << absl::StrJoin(argv, " ");
-    return r;
+    return RunCli(*server_, command, flags, input);
   }
 
   ProcessResult Convert(const std::string& to, const std::string& input,

@@ -16,7 +16,6 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
 #include "gmock/gmock.h"
@@ -115,13 +114,9 @@ class RecordCliTest : public ::testing::Test {
     server_ = *std::move(server);
   }
 
-  ProcessResult Cli(const std::string& command, std::vector<std::string> flags,
+  ProcessResult Cli(const std::string& command, const std::vector<std::string>& flags,
                     const std::string& input = "") {
-    std::vector<std::string> argv = {kOrientCliPath, command, "--server=" + server_->address()};
-    argv.insert(argv.end(), flags.begin(), flags.end());
-    ProcessResult r = RunProcess(argv, input);
-    EXPECT_FALSE(r.timed_out) << absl::StrJoin(argv, " ");
-    return r;
+    return RunCli(*server_, command, flags, input);
   }
 
   ProcessResult Convert(const std::string& from, const std::string& to, const std::string& input,

@@ -14,9 +14,11 @@
 #include "absl/status/status.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
 #include "absl/time/clock.h"
+#include "gtest/gtest.h"
 
 namespace orient::client_testing {
 namespace {
@@ -121,6 +123,16 @@ ProcessResult RunProcess(const std::vector<std::string>& argv, const std::string
       Reap(pid, std::max(deadline - absl::Now(), absl::Seconds(1)), &result.timed_out);
   if (out_open || err_open) result.timed_out = true;
   return result;
+}
+
+ProcessResult RunCli(const Orientd& server, const std::string& command,
+                     const std::vector<std::string>& flags, const std::string& input,
+                     absl::Duration timeout) {
+  std::vector<std::string> argv = {kOrientCliPath, command, "--server=" + server.address()};
+  argv.insert(argv.end(), flags.begin(), flags.end());
+  ProcessResult r = RunProcess(argv, input, timeout);
+  if (r.timed_out) ADD_FAILURE() << "timed out: " << absl::StrJoin(argv, " ");
+  return r;
 }
 
 absl::StatusOr<std::unique_ptr<Orientd>> Orientd::Start(const std::vector<std::string>& flags,

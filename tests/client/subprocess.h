@@ -29,6 +29,7 @@ inline constexpr char kOrientdPath[] = ORIENT_TEST_ORIENTD;
 inline constexpr char kOrientCliPath[] = ORIENT_TEST_CLI;
 inline constexpr char kSensorLogPath[] = ORIENT_TEST_SENSOR_LOG;
 inline constexpr char kExampleDataDir[] = ORIENT_TEST_EXAMPLE_DATA;
+inline constexpr char kTestDataDir[] = ORIENT_TEST_DATA_DIR;  // tests/data
 
 struct ProcessResult {
   int exit_code = -1;      // the exit status, or -1 if it was killed or never ran
@@ -40,6 +41,14 @@ struct ProcessResult {
 // Runs `argv` with `input` on its stdin, collecting stdout and stderr, for at most `timeout`.
 ProcessResult RunProcess(const std::vector<std::string>& argv, const std::string& input = "",
                          absl::Duration timeout = absl::Seconds(60));
+
+class Orientd;
+
+// Runs `orient COMMAND --server=ADDRESS FLAGS...` (kOrientCliPath) against `server`, with
+// `input` on its stdin; a run killed at the deadline is also a test failure.
+ProcessResult RunCli(const Orientd& server, const std::string& command,
+                     const std::vector<std::string>& flags, const std::string& input = "",
+                     absl::Duration timeout = absl::Seconds(60));
 
 class Orientd {
  public:

@@ -119,12 +119,21 @@ TEST(ProbeListener, ServerThatAcceptsAndAnswersIsAlive) {
   close(fd);
 }
 
+// A call that records what the registry asks of it.
+class FakeCall final : public RegisteredCall {
+ public:
+  void Stop(absl::StatusCode code, absl::string_view) override { stopped = code; }
+  bool EndIfIdle(absl::Time, absl::Duration) override { return ++idle_checks > 0; }
+  absl::StatusCode stopped = absl::StatusCode::kOk;
+  int idle_checks = 0;
+};
+
 TEST(StreamRegistry, TryAddStopsAtTheLimit) {
   StreamRegistry registry;
-  // The registry only stores the pointers; these are never dereferenced.
-  auto* a = reinterpret_cast<ConvertStreamReactor*>(0x10);
-  auto* b = reinterpret_cast<ConvertStreamReactor*>(0x20);
-  auto* c = reinterpret_cast<ConvertStreamReactor*>(0x30);
+  FakeCall calls[3];
+  FakeCall* a = &calls[0];
+  FakeCall* b = &calls[1];
+  FakeCall* c = &calls[2];
   EXPECT_TRUE(registry.TryAdd(a, 2));
   EXPECT_TRUE(registry.TryAdd(b, 2));
   EXPECT_FALSE(registry.TryAdd(c, 2));
@@ -133,6 +142,13 @@ TEST(StreamRegistry, TryAddStopsAtTheLimit) {
   EXPECT_TRUE(registry.TryAdd(c, 2));
   EXPECT_TRUE(registry.TryAdd(a, 0));  // 0: no limit
   EXPECT_EQ(registry.size(), 3);
+  // Every registered call is reached, whatever its kind.
+  EXPECT_EQ(registry.StopAll(absl::StatusCode::kUnavailable, "shutting down"), 3);
+  EXPECT_EQ(registry.EndIdle(absl::Now(), absl::Seconds(1)), 3);
+  for (const FakeCall& call : calls) {
+    EXPECT_EQ(call.stopped, absl::StatusCode::kUnavailable);
+    EXPECT_EQ(call.idle_checks, 1);
+  }
 }
 
 }  // namespace

@@ -1,11 +1,13 @@
 // orient: the command-line client of orientd.
 //
 //   orient convert --from=quat@ned --to=rpy:deg@ros --time_column < attitude.csv
+//   orient detect --orientation=attitude.csv --orientation_columns=q_w,q_x,q_y,q_z
+//       --orientation_time_unit=us --imu=imu.csv --accel_columns=ax,ay,az --imu_time_unit=us
 //   orient describe
 //   orient health
 //
 // This file holds only the flags, the subcommand table, help and dispatch; each subcommand
-// lives in its own file (convert_command.h, info_commands.h).
+// lives in its own file (convert_command.h, detect_command.h, info_commands.h).
 #include <unistd.h>
 
 #include <algorithm>
@@ -31,6 +33,7 @@
 #include "orient/base/status_macros.h"
 #include "orient/base/token_file.h"
 #include "orient/cli/convert_command.h"
+#include "orient/cli/detect_command.h"
 #include "orient/cli/exit_codes.h"
 #include "orient/cli/info_commands.h"
 #include "orient/cli/time_column.h"
@@ -79,7 +82,8 @@ ABSL_FLAG(std::string, on_error, "fail",
           "each bad row, write the good ones, exit 1 at the end");
 ABSL_FLAG(int, batch_size, 1024, "rows per request of the stream (1 to the server's limit)");
 ABSL_FLAG(absl::Duration, stream_timeout, absl::InfiniteDuration(),
-          "deadline of the whole conversion stream; inf for none");
+          "deadline of the whole conversion stream (convert) or Detect call (detect); inf for "
+          "none");
 ABSL_FLAG(std::string, source_id, "", "an id of the data's source, sent with the stream");
 ABSL_FLAG(std::string, progress, "auto",
           "a progress line on stderr for long inputs: auto (when stderr is a terminal), "
@@ -95,6 +99,40 @@ ABSL_FLAG(std::string, tls_server_name, "",
 ABSL_FLAG(std::string, token_file, "",
           "a file holding the bearer token to send (one line; '#' comments ignored), for a "
           "server with --auth_token_file");
+ABSL_FLAG(std::string, orientation, "", "the CSV log of orientations (may be the --imu file)");
+ABSL_FLAG(std::string, orientation_columns, "",
+          "the orientation's value columns in order, by header name or 0-based index, "
+          "e.g. q_w,q_x,q_y,q_z or 4,5,6,7 (a name matches its header field, or the field "
+          "without a leading # and a trailing [unit])");
+ABSL_FLAG(std::string, orientation_time, "0",
+          "the orientation file's time column, by header name or 0-based index");
+ABSL_FLAG(std::string, orientation_time_unit, "ns",
+          "the unit of --orientation_time, s, ms, us or ns (exact decimals)");
+ABSL_FLAG(std::string, imu, "",
+          "the CSV log of the IMU (may be the --orientation file: a row whose columns of "
+          "one kind are all empty holds no sample of that kind)");
+ABSL_FLAG(std::string, accel_columns, "",
+          "the accelerometer's x, y, z columns (header names or 0-based indices): "
+          "specific force in the IMU's axes, +g up at rest");
+ABSL_FLAG(std::string, gyro_columns, "",
+          "the gyroscope's x, y, z columns, if any (header names or 0-based indices); "
+          "its rates must then match those derived from the orientations");
+ABSL_FLAG(std::string, imu_time, "0",
+          "the IMU file's time column, by header name or 0-based index (on the same "
+          "clock as the orientations')");
+ABSL_FLAG(std::string, imu_time_unit, "ns", "the unit of --imu_time, s, ms, us or ns");
+ABSL_FLAG(std::string, accel_unit, "m_s2", "the accelerometer's unit, m_s2 or g");
+ABSL_FLAG(std::string, accel_sign, "1",
+          "1, or -1 for an accelerometer that reports +g down at rest (some phone APIs); "
+          "the data cannot tell, and a wrong sign reads as the opposite up axis");
+ABSL_FLAG(std::string, gyro_unit, "rad", "the gyroscope's unit, rad (per s) or deg");
+ABSL_FLAG(std::string, repr, "auto",
+          "the orientation's representation as far as you know it (quat, euler, ypr, "
+          "rpy, matrix, axisangle, rotvec, mrp), or auto: every one with as many values as "
+          "--orientation_columns names");
+ABSL_FLAG(absl::Duration, pair_tolerance, absl::ZeroDuration(),
+          "an IMU sample pairs with the orientation sample nearest in time if within "
+          "this, e.g. 5ms; 0: the server's default (10ms)");
 ABSL_FLAG(std::string, service, "",
           "the service to check: empty for the whole server, or orient.v1.OrientService");
 
@@ -148,6 +186,54 @@ const std::vector<Subcommand>& Subcommands() {
        "      --time_unit=ns < mocap.csv\n"
        "  # One sample from the shell:\n"
        "  echo 90,0,0 | orient convert --from=ypr:deg --to=quat"},
+      {"detect",
+       "find which convention a log's orientations are in, from its accelerometer",
+       "orient detect --orientation=FILE --orientation_columns=LIST\n"
+       "    [--orientation_time=NAME|INDEX] [--orientation_time_unit=s|ms|us|ns]\n"
+       "    --imu=FILE --accel_columns=LIST [--gyro_columns=LIST] [--imu_time=NAME|INDEX]\n"
+       "    [--imu_time_unit=s|ms|us|ns] [--accel_unit=m_s2|g] [--accel_sign=1|-1]\n"
+       "    [--gyro_unit=rad|deg] [--repr=quat|euler|matrix|...|auto]\n"
+       "    [--pair_tolerance=DURATION] [--json] [flags]\n\n"
+       "Tells which convention a log's orientations are in, from the log itself. A body at rest\n"
+       "or in steady motion measures a specific force f pointing away from the ground, so under\n"
+       "the right reading of the orientations R(sample)*f stays on one world axis, of length g,\n"
+       "while under a wrong one it wanders with the attitude; a gyroscope must also match the\n"
+       "rates derived from the orientations, in the body's axes. The server tries every\n"
+       "reading the spec grammar can express (quaternion order, passive, the 24 Euler\n"
+       "sequences, rad or deg, matrix order) and ranks them. The verdict comes first:\n"
+       "confident; ambiguous (the log cannot tell the first readings apart); insufficient (too\n"
+       "few pairs, too little attitude change, a saturated accelerometer); no_fit (no reading\n"
+       "explains the data: wrong units, an IMU on another body, a gyroscope that disagrees).\n"
+       "A spec printed has no frame: the data tell which world axis is up, never the heading\n"
+       "(ENU from NWU), the world's handedness or the body's forward axis.\n\n"
+       "Columns are header names or 0-based indices. Each file's time is its first column, in\n"
+       "ns, unless --orientation_time/--imu_time and their units say otherwise; both on one\n"
+       "clock. The two files may be one. The accelerometer must measure specific force, +g up\n"
+       "at rest: an API that reports the opposite needs --accel_sign=-1, which the data cannot\n"
+       "reveal (it would read as the opposite up axis).\n\n"
+       "Exit codes: 0 an answer, whatever its verdict (a script must test the verdict: the\n"
+       "first line, or \"verdict\" in --json); 1 a bad row (FILE:LINE: what was wrong); 2 a\n"
+       "usage error (a flag, a column the file does not have, a --repr whose value count is not\n"
+       "the number of columns, a file that cannot be opened); 3 the server or the connection\n"
+       "failed.",
+       {"server", "lb", "orientation", "orientation_columns", "orientation_time",
+        "orientation_time_unit", "imu", "accel_columns", "gyro_columns", "imu_time",
+        "imu_time_unit", "accel_unit", "accel_sign", "gyro_unit", "repr", "pair_tolerance", "json",
+        "stream_timeout", TLS_AND_TOKEN_FLAGS},
+       "  # PX4 attitude (quaternions) and IMU, microsecond times; NED, so up is -z:\n"
+       "  orient detect --orientation=px4_x21_attitude.csv --orientation_columns=q_w,q_x,q_y,q_z "
+       "\\\n"
+       "      --orientation_time_unit=us --imu=px4_x21_sensor_combined.csv --imu_time_unit=us \\\n"
+       "      --accel_columns=accel_x_m_s2,accel_y_m_s2,accel_z_m_s2 \\\n"
+       "      --gyro_columns=gyro_x_rad_s,gyro_y_rad_s,gyro_z_rad_s\n"
+       "  # EuRoC ground truth and IMU (ns; names without their [unit]), as JSON:\n"
+       "  orient detect --orientation=data.csv --orientation_columns=q_RS_w,q_RS_x,q_RS_y,q_RS_z "
+       "\\\n"
+       "      --imu=imu0.csv --accel_columns=a_RS_S_x,a_RS_S_y,a_RS_S_z \\\n"
+       "      --gyro_columns=w_RS_S_x,w_RS_S_y,w_RS_S_z --json\n"
+       "  # One file, columns by index, Euler angles of unknown sequence and unit, accel in g:\n"
+       "  orient detect --orientation=log.csv --imu=log.csv --orientation_columns=1,2,3 \\\n"
+       "      --repr=euler --accel_columns=4,5,6 --accel_unit=g"},
       {"describe",
        "list the representations, options, frames and limits the server supports",
        "orient describe [--json] [--server=ADDR]",
@@ -421,6 +507,27 @@ int Convert() {
                     output == "-" ? std::cout : out_file, std::cerr);
 }
 
+// The flags of `orient detect`, as given: RunDetect checks them.
+DetectFlags GetDetectFlags() {
+  DetectFlags f;
+  f.orientation = absl::GetFlag(FLAGS_orientation);
+  f.orientation_columns = absl::GetFlag(FLAGS_orientation_columns);
+  f.orientation_time = absl::GetFlag(FLAGS_orientation_time);
+  f.orientation_time_unit = absl::GetFlag(FLAGS_orientation_time_unit);
+  f.imu = absl::GetFlag(FLAGS_imu);
+  f.accel_columns = absl::GetFlag(FLAGS_accel_columns);
+  f.gyro_columns = absl::GetFlag(FLAGS_gyro_columns);
+  f.imu_time = absl::GetFlag(FLAGS_imu_time);
+  f.imu_time_unit = absl::GetFlag(FLAGS_imu_time_unit);
+  f.accel_unit = absl::GetFlag(FLAGS_accel_unit);
+  f.accel_sign = absl::GetFlag(FLAGS_accel_sign);
+  f.gyro_unit = absl::GetFlag(FLAGS_gyro_unit);
+  f.repr = absl::GetFlag(FLAGS_repr);
+  f.pair_tolerance = absl::GetFlag(FLAGS_pair_tolerance);
+  f.json = absl::GetFlag(FLAGS_json);
+  return f;
+}
+
 int Main(int argc, char** argv) {
   absl::SetProgramUsageMessage(MainUsage());
   if (argc < 2 || IsHelp(argv[1]) || absl::string_view(argv[1]) == "help") {
@@ -457,6 +564,9 @@ int Main(int argc, char** argv) {
   if (!client.ok()) {
     std::cerr << "orient " << command->name << ": " << client::StatusLine(client.status()) << "\n";
     return kExitUsage;
+  }
+  if (command->name == "detect") {
+    return RunDetect(*client, GetDetectFlags(), std::cout, std::cerr);
   }
   if (command->name == "describe") {
     return RunDescribe(*client, absl::GetFlag(FLAGS_json), std::cout, std::cerr);

@@ -1,7 +1,7 @@
 // The orientd flags of the limits (docs/reliability.md, "Limits"), kept out of main.cc.
 //
 //   ServerLimits limits = LimitsFromFlags();
-//   AddStreamLimitsFromFlags(&options);  // --max_streams, --stream_idle_timeout, --max_detect_samples
+//   AddStreamLimitsFromFlags(&options);  // --max_streams, --stream_idle_timeout, ...
 //   ListenerWatchFromFlags(host, port)->Start();
 #ifndef ORIENT_SERVER_LIMITS_FLAGS_H_
 #define ORIENT_SERVER_LIMITS_FLAGS_H_

@@ -5,6 +5,8 @@
 //   ORIENT_ASSIGN_OR_RETURN(v1::ConvertResponse r,
 //                           client.Convert("quat@ned", "ypr:deg@ros", {1, 0, 0, 0}));
 //   // r.result().values() == {90, 0, 0}
+//   ORIENT_ASSIGN_OR_RETURN(v1::DetectResponse d, client.Detect(v1::DetectOptions(), log));
+//   // d.verdict() == v1::DETECT_VERDICT_CONFIDENT, d.candidates(0).spec() == "quat"
 //
 // Errors are the server's gRPC status, code for code (status.h): kInvalidArgument for a bad
 // spec or a malformed batch, kUnavailable when no server answers, kDeadlineExceeded when the
@@ -29,6 +31,7 @@
 #include "absl/types/span.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "orient/client/convert_stream.h"
+#include "orient/client/detect.h"
 #include "orient/v1/orient_service.grpc.pb.h"
 
 namespace orient::client {
@@ -50,8 +53,8 @@ struct TlsOptions {
 struct ClientOptions {
   // The deadline of each unary call (Convert, Describe, Health), from the moment it starts.
   absl::Duration timeout = absl::Seconds(10);
-  // The deadline of a whole ConvertStream, from the moment it opens; infinite by default, as a
-  // stream may follow a live source for hours.
+  // The deadline of a whole ConvertStream or Detect call, from the moment it opens; infinite
+  // by default, as a stream may follow a live source for hours.
   absl::Duration stream_timeout = absl::InfiniteDuration();
   // The largest message sent or received, in bytes (orientd's default is 16 MiB).
   int64_t max_message_bytes = 16 << 20;
@@ -111,6 +114,17 @@ class OrientClient {
 
   // Opens a ConvertStream under options().stream_timeout. See convert_stream.h.
   std::unique_ptr<ConvertStream> OpenStream() const;
+
+  // Finds which convention `log`'s orientations are in (docs/conventions.md §10): one Detect
+  // call under options().stream_timeout, the log sent as DetectRequestSplitter cuts it (at
+  // most `batch_size` samples a request, fewer if that would not fit well within
+  // max_message_bytes), then the server's one answer. A verdict of no_fit or insufficient is
+  // an answer, not an error. Errors: kInvalidArgument for a log whose shapes do not match
+  // (detect.h) and the server's (bad options, timestamps that decrease);
+  // kResourceExhausted past the server's max_detect_samples; kUnavailable, kDeadlineExceeded;
+  // kDataLoss if the server ended the call OK before the whole log was sent.
+  absl::StatusOr<v1::DetectResponse> Detect(const v1::DetectOptions& options, const DetectLog& log,
+                                            int batch_size = 8192) const;
 
  private:
   OrientClient(std::shared_ptr<grpc::Channel> channel, const ClientOptions& options);
