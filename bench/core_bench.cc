@@ -9,6 +9,10 @@
 // re-expressed body → world, and a vector alone through a frame change and through the identity
 // beside a memcpy of the same bytes. Before any timing, main checks that each plain kernel computes
 // what Orient does (so a wrong baseline fails `make test`).
+//
+// Detect (BM_Detect_*): whole calls on one 100,000-sample log with a gyroscope, beside one
+// ConvertBatch of the same samples (BM_DetectBaseline_*), in wall time; each Detect row first
+// checks that Detect names the log's true convention, confidently.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>
@@ -17,6 +21,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -24,6 +29,7 @@
 #include "bench/plain_kernels.h"
 #include "internal/batch.h"
 #include "orient/core/convert.h"
+#include "orient/core/detect.h"
 #include "orient/core/stream.h"
 
 namespace {
@@ -380,6 +386,107 @@ void BM_Stream_Mean(benchmark::State& s) {
   RunStream(s, "quat", o);
 }
 
+// Detect (orient/core/detect.h) on a 100,000-sample log: a body turning through large attitudes
+// at 100 Hz, at rest in a z-up world, its accelerometer Rᵀ·(0, 0, g) and its gyroscope the body
+// rate, on the orientations' own timestamps; the orientations written in the spec measured.
+// Its baseline is one ConvertBatch of the same 100,000 values to quaternions, which is what
+// each reading Detect tries starts with; docs/performance.md divides by it.
+constexpr int kDetectSamples = 100'000;
+
+struct DetectLog {
+  std::vector<double> quat, accel, gyro;
+  std::vector<int64_t> ns;
+};
+
+const DetectLog& DetectMotion() {
+  static const DetectLog* log = [] {
+    auto* out = new DetectLog;
+    Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+    const double dt = 0.01;
+    for (int i = 0; i < kDetectSamples; ++i) {
+      const double t = i * dt;
+      const Eigen::Vector3d omega(std::sin(0.7 * t), std::cos(0.4 * t), 0.5 * std::sin(0.2 * t));
+      const Eigen::Vector3d f = q.toRotationMatrix().transpose() * Eigen::Vector3d(0, 0, 9.80665);
+      out->quat.insert(out->quat.end(), {q.w(), q.x(), q.y(), q.z()});
+      out->accel.insert(out->accel.end(), {f.x(), f.y(), f.z()});
+      out->gyro.insert(out->gyro.end(), {omega.x(), omega.y(), omega.z()});
+      out->ns.push_back(static_cast<int64_t>(i) * 10'000'000);
+      q = (q * Eigen::Quaterniond(Eigen::AngleAxisd(omega.norm() * dt, omega.normalized())))
+              .normalized();
+    }
+    return out;
+  }();
+  return *log;
+}
+
+// The log's orientations in `spec`, converted once by Orient.
+std::vector<double> DetectValues(const std::string& spec, int* width) {
+  const orient::Converter c = *orient::Converter::Create("quat", spec);
+  *width = c.output_width();
+  std::vector<double> out(static_cast<size_t>(kDetectSamples) * c.output_width());
+  std::vector<orient::SampleStatus> st(kDetectSamples);
+  (void)c.ConvertBatch(DetectMotion().quat, absl::MakeSpan(out), absl::MakeSpan(st));
+  return out;
+}
+
+// Detect with the representation given (or, if absent, found from the value count); the run
+// fails unless Detect names `spec` first, confidently, so that no error path is timed.
+void RunDetect(benchmark::State& state, const std::string& spec,
+               std::optional<orient::Representation> representation) {
+  int width = 0;
+  const std::vector<double> values = DetectValues(spec, &width);
+  const DetectLog& log = DetectMotion();
+  orient::DetectInput in{width, values, log.ns, log.accel, log.ns, log.gyro};
+  orient::DetectOptions options;
+  options.representation = representation;
+  const absl::StatusOr<orient::DetectReport> check = orient::Detect(in, options);
+  if (!check.ok() || check->verdict != orient::Verdict::kConfident || check->candidates.empty()) {
+    state.SkipWithError("Detect did not answer confidently");
+    return;
+  }
+  const orient::DetectCandidate& best = check->candidates[0];
+  if (best.spec != spec &&
+      std::find(best.equivalent.begin(), best.equivalent.end(), spec) == best.equivalent.end()) {
+    state.SkipWithError(("Detect named " + best.spec + ", not " + spec).c_str());
+    return;
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(orient::Detect(in, options));
+  state.SetItemsProcessed(state.iterations() * kDetectSamples);
+  state.counters["readings"] = check->readings_tried;
+}
+
+// One ConvertBatch of the same values to quaternions: the cost of one reading's conversion.
+void RunDetectBaseline(benchmark::State& state, const std::string& spec) {
+  int width = 0;
+  const std::vector<double> values = DetectValues(spec, &width);
+  const orient::Converter c = *orient::Converter::Create(spec, "quat");
+  std::vector<double> out(4 * static_cast<size_t>(kDetectSamples));
+  std::vector<orient::SampleStatus> st(kDetectSamples);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(c.ConvertBatch(values, absl::MakeSpan(out), absl::MakeSpan(st)));
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * kDetectSamples);
+}
+
+void BM_Detect_Quat(benchmark::State& s) {
+  RunDetect(s, "quat:xyzw", orient::Representation::kQuaternion);
+}
+void BM_Detect_Matrix(benchmark::State& s) {
+  RunDetect(s, "matrix:colmajor", orient::Representation::kMatrix);
+}
+void BM_Detect_Euler(benchmark::State& s) {
+  RunDetect(s, "euler:ZXY:deg", orient::Representation::kEuler);
+}
+void BM_Detect_Auto3(benchmark::State& s) { RunDetect(s, "euler:ZXY:deg", std::nullopt); }
+void BM_DetectBaseline_QuatConvertBatch(benchmark::State& s) { RunDetectBaseline(s, "quat:xyzw"); }
+void BM_DetectBaseline_MatrixConvertBatch(benchmark::State& s) {
+  RunDetectBaseline(s, "matrix:colmajor");
+}
+void BM_DetectBaseline_EulerConvertBatch(benchmark::State& s) {
+  RunDetectBaseline(s, "euler:ZXY:deg");
+}
+
 BENCHMARK(BM_Orient_QuatToEulerZYX);
 BENCHMARK(BM_Eigen_QuatToEulerZYX);
 BENCHMARK(BM_Plain_QuatToEulerZYX);
@@ -410,6 +517,14 @@ BENCHMARK(BM_Stream_DerivedWorldDeg);
 BENCHMARK(BM_Stream_Slerp)->Arg(10)->Arg(100);
 BENCHMARK(BM_Stream_Mean)->Arg(10)->Arg(100);
 BENCHMARK(BM_Orient_QuatToEuler)->ArgsProduct({benchmark::CreateDenseRange(0, 11, 1), {1, 0}});
+// Whole calls on a 100,000-sample log, in wall time (what a user waits for).
+BENCHMARK(BM_DetectBaseline_QuatConvertBatch)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DetectBaseline_MatrixConvertBatch)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DetectBaseline_EulerConvertBatch)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Detect_Quat)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Detect_Matrix)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Detect_Euler)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Detect_Auto3)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

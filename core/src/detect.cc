@@ -20,16 +20,25 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kStandardGravityM_S2 = 9.80665;
-constexpr int kFingerprintSamples = 256;
-constexpr int64_t kMinPairs = 50;
-constexpr size_t kGyroPairs = 20000;  // pairs the gyroscope misfit is taken over, at most
+constexpr int kFingerprintSamples = 256;  // samples compared to tell equivalent readings apart
+constexpr size_t kGyroPairs = 20000;      // pairs the gyroscope misfit is taken over, at most
+
 // The verdict's thresholds (docs/conventions.md §10).
+constexpr int64_t kMinPairs = 50;       // fewer paired samples: insufficient
 constexpr double kMinRange = 0.2;       // rad: a log that turns less cannot decide
 constexpr double kMaxResidual = 0.25;   // × g: more wander, or a mean further off g, fits not
 constexpr double kMaxGyroMisfit = 0.3;  // rad/s
-constexpr double kConfidentRatio =
-    2;  // the runner-up's score over the best's  // fewer paired samples: insufficient  // samples
-        // compared to tell equivalent readings apart
+// × the gyroscope's own RMS rate: a misfit this large is a gyroscope that disagrees, however
+// slowly the log turns (judged when the gyroscope turns at least kMinGyroSignal).
+constexpr double kMaxGyroShare = 0.5;
+constexpr double kMinGyroSignal = 0.05;  // rad/s
+// rad/s: a constant difference this large is no bias but a gyroscope that disagrees (a real
+// one's bias is a few hundredths: EuRoC's ADIS16448 0.08 rad/s).
+constexpr double kMaxGyroBias = 0.2;
+// The runner-up's score over the best's for a confident answer: with a gyroscope, and without
+// (the accelerometer alone leaves the body's own accelerations in every reading's residual).
+constexpr double kConfidentRatio = 2;
+constexpr double kConfidentRatioAccelOnly = 3;
 
 // Every reading the grammar can express for the representations asked about.
 std::vector<Spec> Readings(const std::optional<Representation>& asked, int value_count) {
@@ -93,6 +102,8 @@ struct Fit {
   std::string text;
   bool usable = false;
   double residual = 0, gravity = 0, gyro_rms = kNaN, score = 0, range = 0;
+  double gyro_signal = kNaN;  // the gyroscope's own RMS rate over the pairs compared
+  double gyro_bias = kNaN;    // the length of the mean difference, taken out of gyro_rms
   double mean[3] = {0, 0, 0};
   std::vector<double> fingerprint;  // quaternions (canonical sign) of spread samples
 };
@@ -103,9 +114,17 @@ void Rotate(const double* q, const double* v, double* out) {
   for (int k = 0; k < 3; ++k) out[k] = r[3 * k] * v[0] + r[3 * k + 1] * v[1] + r[3 * k + 2] * v[2];
 }
 
-double GyroMisfit(const std::vector<double>& q, const std::vector<SampleStatus>& st,
-                  const DetectInput& in, const std::vector<Pair>& pairs) {
-  double sum = 0;
+// The gyroscope against the rates derived from the orientations (§9's centred estimate): the
+// RMS of their difference after its mean is taken out, so a constant gyroscope bias does not
+// count against the right reading; and the RMS of the gyroscope's own rates over the same pairs.
+struct GyroFit {
+  double misfit = kNaN;
+  double signal = kNaN;
+  double bias = kNaN;  // |mean difference|
+};
+GyroFit FitGyro(const std::vector<double>& q, const std::vector<SampleStatus>& st,
+                const DetectInput& in, const std::vector<Pair>& pairs) {
+  double sum[3] = {0, 0, 0}, sum2 = 0, signal2 = 0;
   int64_t n = 0;
   // Every pair of a short log, evenly spread ones of a long log: the RMS of kGyroPairs
   // differences is as telling, and the rate estimate is the costliest step per reading.
@@ -122,12 +141,22 @@ double GyroMisfit(const std::vector<double>& q, const std::vector<SampleStatus>&
     double omega[3];
     internal::QuadraticRate(&q[4 * i], &q[4 * (i - 1)], t1, &q[4 * (i + 1)], t2, omega);
     for (int k = 0; k < 3; ++k) {
-      const double d = omega[k] - in.gyro[3 * p.imu + k];
-      sum += d * d;
+      const double w = in.gyro[3 * p.imu + k];
+      const double d = omega[k] - w;
+      sum[k] += d;
+      sum2 += d * d;
+      signal2 += w * w;
     }
     ++n;
   }
-  return n > 0 ? std::sqrt(sum / static_cast<double>(n)) : kNaN;
+  GyroFit fit;
+  if (n == 0) return fit;
+  const double m = static_cast<double>(n);
+  const double bias2 = (sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]) / (m * m);
+  fit.misfit = std::sqrt(std::max(0.0, sum2 / m - bias2));
+  fit.bias = std::sqrt(bias2);
+  fit.signal = std::sqrt(signal2 / m);
+  return fit;
 }
 
 // Buffers every reading reuses: a long log's are megabytes, and fresh ones per reading cost
@@ -201,7 +230,10 @@ Fit FitReading(const Spec& spec, const DetectInput& in, const std::vector<Pair>&
   if (m < pairs.size() * 9 / 10 || m == 0) return fit;  // most samples unreadable this way
   fit.score = fit.residual / g;
   if (!in.gyro.empty()) {
-    fit.gyro_rms = GyroMisfit(ws->q, ws->status, in, pairs);
+    const GyroFit gyro = FitGyro(ws->q, ws->status, in, pairs);
+    fit.gyro_rms = gyro.misfit;
+    fit.gyro_signal = gyro.signal;
+    fit.gyro_bias = gyro.bias;
     if (!std::isnan(fit.gyro_rms)) fit.score += fit.gyro_rms;  // rad/s: comparable weight
   }
   FitRange(*ws, &fit);
@@ -263,20 +295,25 @@ absl::Status CheckOptions(const DetectOptions& o) {
   return absl::OkStatus();
 }
 
-// The IMU in m/s² (+g up) and rad/s, whatever units the input is in.
+// The IMU in m/s² (+g up) and rad/s, whatever units the input is in: copies only of what
+// needs scaling, pointed to by `in`.
 struct ScaledImu {
   std::vector<double> accel, gyro;
 };
-ScaledImu ScaleImu(const DetectInput& in, const DetectOptions& o) {
-  ScaledImu out;
+void ScaleImu(const DetectOptions& o, DetectInput* in, ScaledImu* out) {
   const double a =
       o.accel_sign * (o.accel_unit == AccelUnit::kStandardGravity ? kStandardGravityM_S2 : 1.0);
   const double w = o.gyro_unit == AngleUnit::kDegrees ? internal::kRadPerDeg : 1.0;
-  out.accel.reserve(in.accel.size());
-  for (double v : in.accel) out.accel.push_back(a * v);
-  out.gyro.reserve(in.gyro.size());
-  for (double v : in.gyro) out.gyro.push_back(w * v);
-  return out;
+  if (a != 1) {
+    out->accel.reserve(in->accel.size());
+    for (double v : in->accel) out->accel.push_back(a * v);
+    in->accel = out->accel;
+  }
+  if (w != 1) {
+    out->gyro.reserve(in->gyro.size());
+    for (double v : in->gyro) out->gyro.push_back(w * v);
+    in->gyro = out->gyro;
+  }
 }
 
 // Which IMU samples sit at a clipped accelerometer reading: an axis's largest (or smallest)
@@ -286,7 +323,7 @@ ScaledImu ScaleImu(const DetectInput& in, const DetectOptions& o) {
 constexpr double kSaturatedShare = 0.005;
 constexpr int64_t kSaturatedMin = 5;
 constexpr double kSaturatedFloor = 1.0;  // m/s²: plateaus nearer zero are quantisation
-std::vector<bool> Saturated(const std::vector<double>& accel) {
+std::vector<bool> Saturated(absl::Span<const double> accel) {
   const size_t m = accel.size() / 3;
   std::vector<bool> out(m, false);
   if (m == 0) return out;
@@ -371,6 +408,14 @@ DetectCandidate ToCandidate(Group g) {
   return c;
 }
 
+// Whether the best reading's gyroscope misfit says the gyroscope disagrees with it: over the
+// absolute bound, or a large share of a gyroscope that turns.
+bool GyroDisagrees(const Fit& f) {
+  if (std::isnan(f.gyro_rms)) return false;
+  return f.gyro_rms > kMaxGyroMisfit || f.gyro_bias > kMaxGyroBias ||
+         (f.gyro_signal >= kMinGyroSignal && f.gyro_rms > kMaxGyroShare * f.gyro_signal);
+}
+
 // Why no reading fits, with a hint when the mean looks like a unit mix-up.
 std::string NoFitReason(const Fit& best, double g) {
   std::string hint;
@@ -378,7 +423,7 @@ std::string NoFitReason(const Fit& best, double g) {
     hint = "; a mean near 1 suggests an accelerometer in g (accel_unit g)";
   } else if (std::fabs(best.gravity - g * g) < 0.25 * g * g) {
     hint = "; a mean near g^2 suggests m/s^2 read as g";
-  } else if (!std::isnan(best.gyro_rms) && best.gyro_rms > kMaxGyroMisfit) {
+  } else if (GyroDisagrees(best)) {
     hint =
         "; the gyroscope disagrees with every reading (deg/s read as rad/s, or an IMU on "
         "another body?)";
@@ -387,8 +432,12 @@ std::string NoFitReason(const Fit& best, double g) {
       "no reading explains the data: the best, '%s', leaves %.2f m/s^2 of wander and a mean of "
       "%.2f m/s^2 (g = %.2f)%s%s",
       best.text, best.residual, best.gravity, g,
-      std::isnan(best.gyro_rms) ? ""
-                                : absl::StrFormat(", gyroscope misfit %.3f rad/s", best.gyro_rms),
+      std::isnan(best.gyro_rms)
+          ? ""
+          : absl::StrFormat(
+                ", gyroscope misfit %.3f rad/s (and a constant %.3f rad/s) against its own %.3f "
+                "rad/s RMS",
+                best.gyro_rms, best.gyro_bias, best.gyro_signal),
       hint);
 }
 
@@ -417,6 +466,7 @@ void Judge(const std::vector<Group>& groups, double g, DetectReport* r) {
   const Fit& best = groups.front().best;
   const Fit* second = groups.size() > 1 ? &groups[1].best : nullptr;
   const Fit* turning = nullptr;  // the best reading that turns the log
+  const double ratio = std::isnan(best.gyro_rms) ? kConfidentRatioAccelOnly : kConfidentRatio;
   double max_range = 0;
   for (const Group& group : groups) {
     max_range = std::max(max_range, group.best.range);
@@ -436,10 +486,10 @@ void Judge(const std::vector<Group>& groups, double g, DetectReport* r) {
         "log that barely turns",
         max_range * internal::kDegPerRad);
   } else if (best.residual > kMaxResidual * g || std::fabs(best.gravity - g) > kMaxResidual * g ||
-             (!std::isnan(best.gyro_rms) && best.gyro_rms > kMaxGyroMisfit)) {
+             GyroDisagrees(best)) {
     r->verdict = Verdict::kNoFit;
     r->reason = NoFitReason(best, g);
-  } else if (best.range < kMinRange && turning->score >= kConfidentRatio * best.score) {
+  } else if (best.range < kMinRange && turning->score >= ratio * best.score) {
     r->verdict = Verdict::kInsufficient;
     r->reason = absl::StrFormat(
         "the readings that fit barely turn the body (%.1f deg under the best, '%s'): every one "
@@ -453,10 +503,11 @@ void Judge(const std::vector<Group>& groups, double g, DetectReport* r) {
         best.text, best.range * internal::kDegPerRad, turning->text,
         turning->score / std::max(best.score, 1e-300),
         std::isnan(best.gyro_rms) ? ": a gyroscope would decide" : "");
-  } else if (second != nullptr && second->score < kConfidentRatio * best.score) {
+  } else if (second != nullptr && second->score < ratio * best.score) {
     r->verdict = Verdict::kAmbiguous;
-    r->reason = absl::StrCat(Within(groups, kConfidentRatio * best.score),
-                             " fit almost equally well: the log cannot tell them apart");
+    r->reason = absl::StrCat(Within(groups, ratio * best.score), " fit within ", ratio,
+                             "x of each other: the log cannot tell them apart",
+                             std::isnan(best.gyro_rms) ? " (a gyroscope may)" : "");
   } else {
     r->verdict = Verdict::kConfident;
     r->reason = second == nullptr ? "only one reading fits"
@@ -489,10 +540,9 @@ absl::StatusOr<DetectReport> Detect(const DetectInput& input, const DetectOption
     return absl::InvalidArgumentError(absl::StrCat("no representation holds ", input.value_count,
                                                    " values (", RepresentationNames(), ")"));
   }
-  const ScaledImu imu = ScaleImu(input, options);
   DetectInput in = input;
-  in.accel = imu.accel;
-  in.gyro = imu.gyro;
+  ScaledImu scaled;
+  ScaleImu(options, &in, &scaled);
   DetectReport report;
   report.orientation_samples = static_cast<int64_t>(in.orientation_ns.size());
   report.imu_samples = static_cast<int64_t>(in.imu_ns.size());
@@ -501,7 +551,7 @@ absl::StatusOr<DetectReport> Detect(const DetectInput& input, const DetectOption
   report.undetermined = {
       "the heading: which horizontal direction the world's axes point (ENU and NWU alike)",
       "the world's handedness", "the body's forward axis"};
-  const std::vector<bool> saturated = Saturated(imu.accel);
+  const std::vector<bool> saturated = Saturated(in.accel);
   std::vector<Pair> pairs;
   for (const Pair& p : PairByTime(in.orientation_ns, in.imu_ns, options.pair_tolerance_ns)) {
     if (saturated[p.imu]) {
@@ -530,6 +580,11 @@ absl::StatusOr<DetectReport> Detect(const DetectInput& input, const DetectOption
   report.attitude_range_rad = groups.front().best.range;
   Judge(groups, options.gravity, &report);
   for (Group& g : groups) report.candidates.push_back(ToCandidate(std::move(g)));
+  if (report.candidates[0].consistent_presets.empty()) {
+    report.candidates[0].notes.push_back(
+        "no preset's world has this up axis: a world of your own, or an IMU mounted otherwise "
+        "than the orientation's body (docs/conventions.md §10)");
+  }
   return report;
 }
 

@@ -33,3 +33,6 @@ target_link_libraries(mean_test PRIVATE Orient::core_internal)
 # Detect (orient/core/detect.h): synthetic logs in known conventions, every wrong reading tried.
 orient_core_test(detect_test)
 target_compile_definitions(detect_test PRIVATE ORIENT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Detect on the real PX4 and EuRoC logs, rewritten into every convention with Eigen.
+orient_core_test(detect_real_test)
+target_compile_definitions(detect_real_test PRIVATE ORIENT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
