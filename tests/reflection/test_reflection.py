@@ -11,6 +11,7 @@ CMakeLists.txt); ctest runs it with tests/python on PYTHONPATH for the stdlib-on
 
 from __future__ import annotations
 
+import math
 import sys
 from typing import Dict, Iterable, List
 
@@ -164,7 +165,7 @@ def test_orient_service_methods_have_the_shapes_a_tool_needs(reflection):
     api = Api(reflection, ORIENT_SERVICE)
     shapes = {m.name: (m.client_streaming, m.server_streaming) for m in api.service.methods}
     assert shapes == {"Convert": (False, False), "ConvertStream": (True, True),
-                      "Describe": (False, False)}
+                      "Describe": (False, False), "Detect": (True, False)}
 
 
 def test_describe_through_reflection(reflection, channel):
@@ -205,6 +206,38 @@ def test_convert_stream_through_reflection(reflection, channel):
     half = 0.5 ** 0.5
     assert answers[1]["result"]["values"] == pytest.approx([0, 0, 0, 1, half, 0, 0, half])
     assert int(answers[1]["summary"]["samplesIn"]) == 3
+
+
+def test_detect_through_reflection(reflection, channel):
+    """A tool that knows only reflection streams a log to Detect: a body turning about x,
+    its accelerometer at rest reading gravity in its own axes (docs/conventions.md §10)."""
+    api = Api(reflection, ORIENT_SERVICE)
+    method = api.method("Detect")
+    request_type = api.message(method.input_type.full_name)
+    n = 200
+    angles = [1.5 * i / n for i in range(n)]
+    times = [i * 10_000_000 for i in range(n)]
+    quats = [v for a in angles for v in (math.cos(a / 2), math.sin(a / 2), 0, 0)]
+    # Specific force +g up, seen from a body turned by a about x: (0, g sin a, g cos a).
+    accel = [v for a in angles for v in (0, 9.81 * math.sin(a), 9.81 * math.cos(a))]
+    requests = [
+        json_format.ParseDict({"options": {"representation": "REPRESENTATION_QUATERNION"},
+                               "orientation": {"values": quats[:400], "timestampsNs": times[:100]},
+                               "imu": {"accel": accel[:300], "timestampsNs": times[:100]}},
+                              request_type()),
+        json_format.ParseDict({"orientation": {"values": quats[400:], "timestampsNs": times[100:]},
+                               "imu": {"accel": accel[300:], "timestampsNs": times[100:]}},
+                              request_type()),
+    ]
+    call = channel.stream_unary(
+        f"/{ORIENT_SERVICE}/Detect",
+        request_serializer=lambda msg: msg.SerializeToString(),
+        response_deserializer=api.message(method.output_type.full_name).FromString)
+    answer = json_format.MessageToDict(call(iter(requests), timeout=10))
+    assert answer["verdict"] == "DETECT_VERDICT_CONFIDENT", answer["reason"]
+    assert answer["candidates"][0]["spec"] == "quat"
+    assert answer["candidates"][0]["worldUp"] == "+z"
+    assert int(answer["pairs"]) == n
 
 
 def test_health_through_reflection(reflection, channel):
