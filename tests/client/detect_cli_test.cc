@@ -148,18 +148,8 @@ const Struct& FirstCandidate(const Struct& answer) {
   return c.values(0).struct_value();
 }
 
-class DetectCliTest : public ::testing::Test {
+class DetectCliTest : public SharedOrientdTest {
  protected:
-  static void SetUpTestSuite() {
-    absl::StatusOr<std::unique_ptr<Orientd>> server = Orientd::Start();
-    ASSERT_TRUE(server.ok()) << server.status();
-    server_ = server->release();
-  }
-  static void TearDownTestSuite() {
-    delete server_;
-    server_ = nullptr;
-  }
-
   static ProcessResult Detect(std::vector<std::string> flags) {
     return RunCli(*server_, "detect", flags);
   }
@@ -182,11 +172,7 @@ class DetectCliTest : public ::testing::Test {
     if (text != nullptr) *text = r.out;
     return ParseJson(r.out);
   }
-
-  static Orientd* server_;
 };
-
-Orientd* DetectCliTest::server_ = nullptr;
 
 TEST_F(DetectCliTest, Px4IsConfidentQuaternionsInAWorldWithUpMinusZ) {
   const Struct answer = DetectJson(Px4Flags());

@@ -85,18 +85,8 @@ const Px4& Px4Log() {
   return *kLog;
 }
 
-class DetectClientTest : public ::testing::Test {
+class DetectClientTest : public SharedOrientdTest {
  protected:
-  static void SetUpTestSuite() {
-    absl::StatusOr<std::unique_ptr<Orientd>> server = Orientd::Start();
-    ASSERT_TRUE(server.ok()) << server.status();
-    server_ = server->release();
-  }
-  static void TearDownTestSuite() {
-    delete server_;
-    server_ = nullptr;
-  }
-
   static client::OrientClient Client(int64_t max_message_bytes = 16 << 20) {
     client::ClientOptions options;
     options.stream_timeout = absl::Seconds(60);
@@ -106,11 +96,7 @@ class DetectClientTest : public ::testing::Test {
     EXPECT_TRUE(c.ok()) << c.status();
     return *std::move(c);
   }
-
-  static Orientd* server_;
 };
-
-Orientd* DetectClientTest::server_ = nullptr;
 
 TEST_F(DetectClientTest, ManySmallRequestsGetTheSameAnswerAsOneLargeOne) {
   const client::DetectLog log = Px4Log().Log();

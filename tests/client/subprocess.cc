@@ -208,4 +208,17 @@ Orientd::~Orientd() {
   }
 }
 
+Orientd* SharedOrientdTest::server_ = nullptr;
+
+void SharedOrientdTest::SetUpTestSuite() {
+  absl::StatusOr<std::unique_ptr<Orientd>> server = Orientd::Start();
+  ASSERT_TRUE(server.ok()) << server.status();
+  server_ = server->release();
+}
+
+void SharedOrientdTest::TearDownTestSuite() {
+  delete server_;
+  server_ = nullptr;
+}
+
 }  // namespace orient::client_testing

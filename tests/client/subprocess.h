@@ -21,6 +21,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
+#include "gtest/gtest.h"
 
 namespace orient::client_testing {
 
@@ -81,6 +82,15 @@ class Orientd {
   bool stopped_ = false;
   bool terminated_ = false;
   int exit_code_ = -1;
+};
+
+// A suite whose tests share one orientd, started before its first test and stopped after its
+// last (a test that must not share a server starts its own).
+class SharedOrientdTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite();
+  static void TearDownTestSuite();
+  static Orientd* server_;
 };
 
 }  // namespace orient::client_testing

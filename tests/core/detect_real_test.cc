@@ -23,6 +23,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "orient/core/detect.h"
+#include "tests/core/detect_testing.h"
 
 namespace orient {
 namespace {
@@ -31,6 +32,9 @@ using ::Eigen::AngleAxisd;
 using ::Eigen::Matrix3d;
 using ::Eigen::Quaterniond;
 using ::Eigen::Vector3d;
+using ::orient::detect_testing::BestSpellings;
+using ::orient::detect_testing::Log;
+using ::orient::detect_testing::RunDetect;
 using ::testing::Contains;
 
 constexpr double kPi = 3.14159265358979323846;
@@ -356,15 +360,9 @@ int ReadingsWithWidth(int width) {
 }
 
 // A log as Detect takes it: the orientations written one way, the IMU's values flat.
-struct Log {
-  int width = 4;
-  std::vector<double> orientation, accel, gyro;
-  std::vector<int64_t> orientation_ns, imu_ns;
-};
-
 Log Written(const Motion& m, const Writing& w, int imu_step = 1) {
   Log log;
-  log.width = w.width;
+  log.value_count = w.width;
   log.orientation.resize(m.r.size() * static_cast<size_t>(w.width));
   for (size_t i = 0; i < m.r.size(); ++i) w.write(m.r[i], &log.orientation[i * w.width]);
   log.orientation_ns = m.t_ns;
@@ -374,27 +372,6 @@ Log Written(const Motion& m, const Writing& w, int imu_step = 1) {
     log.gyro.insert(log.gyro.end(), m.gyro[j].data(), m.gyro[j].data() + 3);
   }
   return log;
-}
-
-DetectReport RunDetect(const Log& log, bool gyro, const DetectOptions& options) {
-  DetectInput in;
-  in.value_count = log.width;
-  in.orientation = log.orientation;
-  in.orientation_ns = log.orientation_ns;
-  in.accel = log.accel;
-  in.imu_ns = log.imu_ns;
-  if (gyro) in.gyro = log.gyro;
-  absl::StatusOr<DetectReport> r = Detect(in, options);
-  EXPECT_TRUE(r.ok()) << r.status();
-  return r.ok() ? *r : DetectReport();
-}
-
-std::vector<std::string> BestSpellings(const DetectReport& r) {
-  std::vector<std::string> s;
-  if (r.candidates.empty()) return s;
-  s.push_back(r.candidates[0].spec);
-  s.insert(s.end(), r.candidates[0].equivalent.begin(), r.candidates[0].equivalent.end());
-  return s;
 }
 
 bool NamesFirst(const DetectReport& r, const std::string& spec) {

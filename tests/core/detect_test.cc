@@ -15,21 +15,17 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "orient/core/convert.h"
+#include "tests/core/detect_testing.h"
 
 namespace orient {
 namespace {
 
+using ::orient::detect_testing::BestSpellings;
+using ::orient::detect_testing::Log;
+using ::orient::detect_testing::RunDetect;
 using ::testing::Contains;
 
 constexpr double kG = 9.80665;
-
-struct Log {
-  std::vector<double> orientation;  // in `spec`
-  std::vector<int64_t> orientation_ns;
-  std::vector<double> accel, gyro;
-  std::vector<int64_t> imu_ns;
-  int value_count = 4;
-};
 
 // n samples at 100 Hz of a body turning about a slowly changing axis (`turn` scales the
 // attitude change), at rest in an ENU world: specific force Rᵀ·(0, 0, g) plus noise; the
@@ -61,28 +57,6 @@ Log MakeLog(const std::string& spec, int n, double turn, double noise, uint64_t 
     q.normalize();
   }
   return log;
-}
-
-DetectReport RunDetect(const Log& log, bool gyro, DetectOptions options = DetectOptions()) {
-  DetectInput in;
-  in.value_count = log.value_count;
-  in.orientation = log.orientation;
-  in.orientation_ns = log.orientation_ns;
-  in.accel = log.accel;
-  in.imu_ns = log.imu_ns;
-  if (gyro) in.gyro = log.gyro;
-  absl::StatusOr<DetectReport> r = Detect(in, options);
-  EXPECT_TRUE(r.ok()) << r.status();
-  return r.ok() ? *r : DetectReport();
-}
-
-// The best candidate's spelling and its equivalents.
-std::vector<std::string> BestSpellings(const DetectReport& r) {
-  std::vector<std::string> s;
-  if (r.candidates.empty()) return s;
-  s.push_back(r.candidates[0].spec);
-  s.insert(s.end(), r.candidates[0].equivalent.begin(), r.candidates[0].equivalent.end());
-  return s;
 }
 
 class DetectConvention : public ::testing::TestWithParam<const char*> {};
