@@ -1,6 +1,7 @@
 // Bearer tokens on the real orientd (--auth_token_file), over plaintext loopback and over TLS:
 // a missing or wrong token gets UNAUTHENTICATED and no conversion; health stays open.
 #include <memory>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -117,6 +118,40 @@ TEST_F(TokenTest, DescribeNeedsTheToken) {
   status = stub_->Describe(&with_token, v1::DescribeRequest(), &response);
   EXPECT_TRUE(status.ok()) << status.error_message();
   EXPECT_GT(response.representations_size(), 0);
+}
+
+TEST_F(TokenTest, DetectNeedsTheToken) {
+  // A small log: a body turning about x, its accelerometer reading gravity in its axes.
+  v1::DetectRequest request;
+  request.mutable_options()->set_representation(v1::REPRESENTATION_QUATERNION);
+  for (int i = 0; i < 100; ++i) {
+    const double a = 0.015 * i;
+    const int64_t t = int64_t{i} * 10'000'000;
+    request.mutable_orientation()->add_timestamps_ns(t);
+    for (double v : {std::cos(a / 2), std::sin(a / 2), 0.0, 0.0}) {
+      request.mutable_orientation()->add_values(v);
+    }
+    request.mutable_imu()->add_timestamps_ns(t);
+    for (double v : {0.0, 9.81 * std::sin(a), 9.81 * std::cos(a)})
+      request.mutable_imu()->add_accel(v);
+  }
+  for (bool with_token : {false, true}) {
+    grpc::ClientContext context;
+    server_testing::SetDeadline(&context, kCallTimeout);
+    if (with_token) context.AddMetadata("authorization", absl::StrCat("Bearer ", kToken));
+    v1::DetectResponse response;
+    auto writer = stub_->Detect(&context, &response);
+    writer->Write(request);
+    writer->WritesDone();
+    const grpc::Status status = writer->Finish();
+    if (with_token) {
+      EXPECT_TRUE(status.ok()) << status.error_message();
+      EXPECT_EQ(response.orientation_samples(), 100u);
+    } else {
+      EXPECT_EQ(status.error_code(), grpc::StatusCode::UNAUTHENTICATED);
+      EXPECT_EQ(response.candidates_size(), 0);
+    }
+  }
 }
 
 TEST_F(TokenTest, StreamWithoutTokenEndsUnauthenticatedWithNoAnswer) {
