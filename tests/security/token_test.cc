@@ -1,7 +1,7 @@
 // Bearer tokens on the real orientd (--auth_token_file), over plaintext loopback and over TLS:
 // a missing or wrong token gets UNAUTHENTICATED and no conversion; health stays open.
-#include <memory>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
