@@ -187,7 +187,7 @@ CLI_INTROS: Dict[str, str] = {
     ),
     "describe": (
         "The limits it prints are orientd's `--max_batch`, `--max_message_bytes`, "
-        "`--max_streams` and `--stream_idle_timeout`; `--json` prints the same for a script."
+        "`--max_streams`, `--stream_idle_timeout` and `--max_detect_samples`; `--json` prints the same for a script."
     ),
     "health": (
         "It asks gRPC health (`grpc.health.v1`), which needs no token, only TLS when the "

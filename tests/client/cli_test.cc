@@ -532,7 +532,8 @@ TEST_F(CliTest, Describe) {
   for (const char* part :
        {"orientd ", "Representations", "quat ", "w x y z", "xyzw", "euler", "ZYX", "R = Rz(a1)",
         "@ned", "world NED  body FRD", "@unity", "Limits: at most", "at most 4096 streams",
-        "idle streams ended after 10m", "gimbal lock within"}) {
+        "idle streams ended after 10m", "detect: at most 1000000 samples of each kind",
+        "gimbal lock within"}) {
     EXPECT_THAT(r.out, HasSubstr(part));
   }
   r = Cli({"describe", "--json"});

@@ -147,6 +147,9 @@ void AppendLimits(const v1::DescribeResponse& d, std::string* s) {
             ? absl::StrCat("idle streams ended after ",
                            absl::FormatDuration(absl::Milliseconds(l.stream_idle_timeout_ms())))
             : std::string("idle streams kept"),
+        l.max_detect_samples() > 0
+            ? absl::StrCat("; detect: at most ", l.max_detect_samples(), " samples of each kind")
+            : std::string(),
         "\n");
   }
   if (d.has_tolerances()) {
