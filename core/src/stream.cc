@@ -407,16 +407,18 @@ void StreamConverter::PushGrid(int64_t t, const double* q, const double* items, 
   grid_derived_.push_back(d);
 }
 
+StreamConverter::Staged StreamConverter::StagedAt(size_t j) const {
+  const int64_t t = st_times_[j];
+  const bool gap =
+      has_last_staged_ && options_.max_gap_ns > 0 && t - last_staged_ns_ > options_.max_gap_ns;
+  return {t, &st_q_[4 * j], st_items_.data() + j * item_width_, st_derived_[j], gap};
+}
+
 // Staged sample j completes the grid points before it, by slerp from the previous one (the
 // anchor), its items linearly.
 void StreamConverter::Slerp(size_t j, BatchReport* report) {
   ConversionSummary& counts = report->counts;
-  const int64_t t = st_times_[j];
-  const double* q = &st_q_[4 * j];
-  const double* items = st_items_.data() + j * item_width_;
-  const DerivedStatus d = st_derived_[j];
-  const bool gap =
-      has_last_staged_ && options_.max_gap_ns > 0 && t - last_staged_ns_ > options_.max_gap_ns;
+  const auto [t, q, items, d, gap] = StagedAt(j);
   const int64_t first_at_t = FirstGridIndexAtOrAfter(t);
   if (!has_next_k_) {
     next_k_ = first_at_t;
@@ -491,12 +493,7 @@ int64_t StreamConverter::WindowOf(int64_t t) const {
 // it. Empty windows are skipped grid points, and a window never spans a gap.
 void StreamConverter::Mean(size_t j, BatchReport* report) {
   ConversionSummary& counts = report->counts;
-  const int64_t t = st_times_[j];
-  const double* q = &st_q_[4 * j];
-  const double* items = st_items_.data() + j * item_width_;
-  const DerivedStatus d = st_derived_[j];
-  const bool gap =
-      has_last_staged_ && options_.max_gap_ns > 0 && t - last_staged_ns_ > options_.max_gap_ns;
+  const auto [t, q, items, d, gap] = StagedAt(j);
   const int64_t k = WindowOf(t);
   if (!has_next_k_) {
     next_k_ = k;

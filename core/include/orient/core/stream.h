@@ -152,6 +152,15 @@ class StreamConverter {
   void FlushDerivation(bool end);
   // Output of the staged samples: one by one, or onto the grid by slerp or by mean.
   void EmitStaged(bool end, OutputSink* sink, BatchReport* report);
+  // Staged sample j, and whether a gap (max_gap_ns) separates it from the one staged before.
+  struct Staged {
+    int64_t t;
+    const double* q;
+    const double* items;
+    DerivedStatus derived;
+    bool gap;
+  };
+  Staged StagedAt(size_t j) const;
   void Slerp(size_t j, BatchReport* report);
   void Mean(size_t j, BatchReport* report);
   void CloseWindow();
