@@ -83,6 +83,18 @@ struct Pair {
   size_t imu;          // index of the IMU sample
 };
 
+// |a − b| in ns, exact over the whole int64 range (the difference may not fit an int64).
+uint64_t Distance(int64_t a, int64_t b) {
+  return a >= b ? static_cast<uint64_t>(a) - static_cast<uint64_t>(b)
+                : static_cast<uint64_t>(b) - static_cast<uint64_t>(a);
+}
+
+// b − a in seconds, whatever the two times.
+double Seconds(int64_t a, int64_t b) {
+  const double d = static_cast<double>(Distance(a, b)) * 1e-9;
+  return b >= a ? d : -d;
+}
+
 // Each IMU sample with the orientation sample nearest in time, if within the tolerance.
 std::vector<Pair> PairByTime(absl::Span<const int64_t> o, absl::Span<const int64_t> imu,
                              int64_t tolerance) {
@@ -90,10 +102,21 @@ std::vector<Pair> PairByTime(absl::Span<const int64_t> o, absl::Span<const int64
   if (o.empty()) return pairs;
   size_t i = 0;
   for (size_t j = 0; j < imu.size(); ++j) {
-    while (i + 1 < o.size() && std::llabs(o[i + 1] - imu[j]) <= std::llabs(o[i] - imu[j])) ++i;
-    if (std::llabs(o[i] - imu[j]) <= tolerance) pairs.push_back({i, j});
+    while (i + 1 < o.size() && Distance(o[i + 1], imu[j]) <= Distance(o[i], imu[j])) ++i;
+    if (Distance(o[i], imu[j]) <= static_cast<uint64_t>(tolerance)) pairs.push_back({i, j});
   }
   return pairs;
+}
+
+// An IMU sample whose values no sensor gives: NaN, infinite, or beyond kMaxImuValue (m/s² or
+// rad/s), where the squares of the fit would overflow.
+constexpr double kMaxImuValue = 1e6;
+bool Unusable(absl::Span<const double> values, size_t i) {
+  if (values.empty()) return false;
+  for (int k = 0; k < 3; ++k) {
+    if (!(std::fabs(values[3 * i + k]) <= kMaxImuValue)) return true;
+  }
+  return false;
 }
 
 // One reading's fit: R·f about its mean, and the derived rate against the gyroscope.
@@ -135,8 +158,8 @@ GyroFit FitGyro(const std::vector<double>& q, const std::vector<SampleStatus>& s
     if (i == 0 || i + 1 >= st.size() || !st[i - 1].ok() || !st[i].ok() || !st[i + 1].ok()) {
       continue;
     }
-    const double t1 = static_cast<double>(in.orientation_ns[i - 1] - in.orientation_ns[i]) * 1e-9;
-    const double t2 = static_cast<double>(in.orientation_ns[i + 1] - in.orientation_ns[i]) * 1e-9;
+    const double t1 = Seconds(in.orientation_ns[i], in.orientation_ns[i - 1]);
+    const double t2 = Seconds(in.orientation_ns[i], in.orientation_ns[i + 1]);
     if (!(t1 < 0 && t2 > 0)) continue;
     double omega[3];
     internal::QuadraticRate(&q[4 * i], &q[4 * (i - 1)], t1, &q[4 * (i + 1)], t2, omega);
@@ -237,7 +260,7 @@ Fit FitReading(const Spec& spec, const DetectInput& in, const std::vector<Pair>&
     if (!std::isnan(fit.gyro_rms)) fit.score += fit.gyro_rms;  // rad/s: comparable weight
   }
   FitRange(*ws, &fit);
-  fit.usable = true;
+  fit.usable = std::isfinite(fit.score) && std::isfinite(fit.gravity);
   return fit;
 }
 
@@ -330,8 +353,10 @@ std::vector<bool> Saturated(absl::Span<const double> accel) {
   for (int k = 0; k < 3; ++k) {
     double hi = -std::numeric_limits<double>::infinity(), lo = -hi;
     for (size_t i = 0; i < m; ++i) {
-      hi = std::max(hi, accel[3 * i + k]);
-      lo = std::min(lo, accel[3 * i + k]);
+      const double v = accel[3 * i + k];
+      if (!(std::fabs(v) <= kMaxImuValue)) continue;  // rejected, not a plateau
+      hi = std::max(hi, v);
+      lo = std::min(lo, v);
     }
     for (double edge : {hi, lo}) {
       if (!(std::fabs(edge) >= kSaturatedFloor)) continue;
@@ -554,7 +579,9 @@ absl::StatusOr<DetectReport> Detect(const DetectInput& input, const DetectOption
   const std::vector<bool> saturated = Saturated(in.accel);
   std::vector<Pair> pairs;
   for (const Pair& p : PairByTime(in.orientation_ns, in.imu_ns, options.pair_tolerance_ns)) {
-    if (saturated[p.imu]) {
+    if (Unusable(in.accel, p.imu) || Unusable(in.gyro, p.imu)) {
+      ++report.rejected;
+    } else if (saturated[p.imu]) {
       ++report.saturated;
     } else {
       pairs.push_back(p);

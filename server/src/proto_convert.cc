@@ -348,6 +348,7 @@ void FillDetectResponse(const DetectReport& r, v1::DetectResponse* out) {
   out->set_imu_samples(static_cast<uint64_t>(r.imu_samples));
   out->set_pairs(static_cast<uint64_t>(r.pairs));
   out->set_saturated(static_cast<uint64_t>(r.saturated));
+  out->set_rejected(static_cast<uint64_t>(r.rejected));
   out->set_attitude_range_rad(r.attitude_range_rad);
   out->set_pair_tolerance_ns(r.pair_tolerance_ns);
   out->set_readings_tried(static_cast<uint32_t>(r.readings_tried));

@@ -271,7 +271,7 @@ TEST_F(DetectCliTest, JsonHasTheNamedFieldsAndNullForAMissingGyroscope) {
   for (const char* name : {"candidates", "undetermined"}) {
     EXPECT_TRUE(Field(answer, name).has_list_value()) << name;
   }
-  for (const char* name : {"pairs", "saturated", "orientation_samples", "imu_samples",
+  for (const char* name : {"pairs", "saturated", "rejected", "orientation_samples", "imu_samples",
                            "attitude_range_rad", "pair_tolerance_ns", "readings_tried"}) {
     EXPECT_TRUE(Field(answer, name).has_number_value()) << name;
   }

@@ -331,7 +331,7 @@ def test_result_as_json_has_the_cli_field_names(client, euroc):
     data = json.loads(result.to_json())
     # The names `orient detect --json` prints, in its order.
     assert list(data) == ["verdict", "reason", "candidates", "undetermined", "pairs",
-                          "saturated", "orientation_samples", "imu_samples",
+                          "saturated", "rejected", "orientation_samples", "imu_samples",
                           "attitude_range_rad", "pair_tolerance_ns", "readings_tried"]
     assert data["verdict"] == result.verdict
     assert data["undetermined"] == result.undetermined and data["undetermined"]

@@ -157,10 +157,12 @@ std::string FormatDetectTable(const v1::DetectResponse& r, int max_candidates) {
   }
   absl::StrAppendFormat(&s,
                         "\ndata: %d orientation and %d IMU samples; %d pairs (within %s), %d "
-                        "saturated;\n      attitude range %.1f deg; %d readings tried\n",
+                        "saturated, %d rejected;\n      attitude range %.1f deg; %d readings "
+                        "tried\n",
                         r.orientation_samples(), r.imu_samples(), r.pairs(),
                         absl::FormatDuration(absl::Nanoseconds(r.pair_tolerance_ns())),
-                        r.saturated(), r.attitude_range_rad() * kDegPerRad, r.readings_tried());
+                        r.saturated(), r.rejected(), r.attitude_range_rad() * kDegPerRad,
+                        r.readings_tried());
   return s;
 }
 
@@ -172,7 +174,8 @@ std::string FormatDetectJson(const v1::DetectResponse& r) {
       ", \"reason\": ", JsonString(r.reason()), ",\n \"candidates\": [",
       candidates.empty() ? "" : absl::StrCat("\n  ", absl::StrJoin(candidates, ",\n  ")),
       "],\n \"undetermined\": ", JsonStrings(r.undetermined()), ",\n \"pairs\": ", r.pairs(),
-      ", \"saturated\": ", r.saturated(), ", \"orientation_samples\": ", r.orientation_samples(),
+      ", \"saturated\": ", r.saturated(), ", \"rejected\": ", r.rejected(),
+      ", \"orientation_samples\": ", r.orientation_samples(),
       ", \"imu_samples\": ", r.imu_samples(),
       ", \"attitude_range_rad\": ", JsonNumber(r.attitude_range_rad()),
       ", \"pair_tolerance_ns\": ", r.pair_tolerance_ns(),

@@ -87,7 +87,8 @@ class DetectResult:
     explains the data); ``reason``: why, in one sentence; ``candidates``: best first;
     ``undetermined``: what the data cannot tell, in words. Counts: ``orientation_samples``,
     ``imu_samples``, ``pairs`` (IMU samples paired with an orientation and used),
-    ``saturated`` (IMU samples left out at an accelerometer's extreme reading);
+    ``saturated`` (IMU samples left out at an accelerometer's extreme reading), ``rejected``
+    (IMU samples left out for a value NaN, infinite or beyond 1e6);
     ``attitude_range_rad``: the largest rotation from the first sample under the best reading;
     ``pair_tolerance_ns``: the pairing tolerance the server used; ``readings_tried``.
     """
@@ -98,6 +99,7 @@ class DetectResult:
     undetermined: List[str]
     pairs: int
     saturated: int
+    rejected: int
     orientation_samples: int
     imu_samples: int
     attitude_range_rad: float
@@ -224,6 +226,7 @@ def result(response: detect_pb2.DetectResponse) -> DetectResult:
         undetermined=list(response.undetermined),
         pairs=response.pairs,
         saturated=response.saturated,
+        rejected=response.rejected,
         orientation_samples=response.orientation_samples,
         imu_samples=response.imu_samples,
         attitude_range_rad=response.attitude_range_rad,

@@ -78,6 +78,7 @@ struct DetectReport {
   int64_t imu_samples = 0;
   int64_t pairs = 0;      // IMU samples paired with an orientation and used
   int64_t saturated = 0;  // IMU samples left out: an accelerometer axis at its extreme reading
+  int64_t rejected = 0;   // IMU samples left out: a value NaN, infinite or beyond 1e6
   double attitude_range_rad = 0;  // the largest rotation from the first sample (best reading)
   int64_t pair_tolerance_ns = 0;  // the tolerance used
   int readings_tried = 0;
