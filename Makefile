@@ -80,7 +80,7 @@ test-sanitize: deps
 # its own build dir; prints executions and coverage. See docs/reliability.md.
 FUZZ_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 60
-FUZZ_TARGETS ?= spec csv convert
+FUZZ_TARGETS ?= spec csv convert detect
 # clang and libFuzzer are not in scripts/install-deps.sh (`make test` replays the corpus with
 # g++); on Debian: apt-get install clang libclang-rt-14-dev.
 fuzz: deps

@@ -140,15 +140,17 @@ void Rotate(const double* q, const double* v, double* out) {
 // The gyroscope against the rates derived from the orientations (§9's centred estimate): the
 // RMS of their difference after its mean is taken out, so a constant gyroscope bias does not
 // count against the right reading; and the RMS of the gyroscope's own rates over the same pairs.
+// Both over the pairs but the kGyroTrim share that differ most, so that one glitch in the
+// orientations (a sample far off its neighbours) cannot turn a fit into a misfit.
 struct GyroFit {
   double misfit = kNaN;
   double signal = kNaN;
   double bias = kNaN;  // |mean difference|
 };
+constexpr double kGyroTrim = 0.01;
 GyroFit FitGyro(const std::vector<double>& q, const std::vector<SampleStatus>& st,
-                const DetectInput& in, const std::vector<Pair>& pairs) {
-  double sum[3] = {0, 0, 0}, sum2 = 0, signal2 = 0;
-  int64_t n = 0;
+                const DetectInput& in, const std::vector<Pair>& pairs, std::vector<double>* d) {
+  d->clear();  // per pair: the difference (3), the gyroscope's rate (3), |difference|²
   // Every pair of a short log, evenly spread ones of a long log: the RMS of kGyroPairs
   // differences is as telling, and the rate estimate is the costliest step per reading.
   const size_t stride = std::max<size_t>(1, (pairs.size() + kGyroPairs - 1) / kGyroPairs);
@@ -163,22 +165,37 @@ GyroFit FitGyro(const std::vector<double>& q, const std::vector<SampleStatus>& s
     if (!(t1 < 0 && t2 > 0)) continue;
     double omega[3];
     internal::QuadraticRate(&q[4 * i], &q[4 * (i - 1)], t1, &q[4 * (i + 1)], t2, omega);
-    for (int k = 0; k < 3; ++k) {
-      const double w = in.gyro[3 * p.imu + k];
-      const double d = omega[k] - w;
-      sum[k] += d;
-      sum2 += d * d;
-      signal2 += w * w;
-    }
-    ++n;
+    const double* w = &in.gyro[3 * p.imu];
+    const double e[3] = {omega[0] - w[0], omega[1] - w[1], omega[2] - w[2]};
+    d->insert(d->end(),
+              {e[0], e[1], e[2], w[0], w[1], w[2], e[0] * e[0] + e[1] * e[1] + e[2] * e[2]});
   }
   GyroFit fit;
+  const size_t n = d->size() / 7;
   if (n == 0) return fit;
-  const double m = static_cast<double>(n);
-  const double bias2 = (sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]) / (m * m);
-  fit.misfit = std::sqrt(std::max(0.0, sum2 / m - bias2));
+  // The largest |difference|² kept.
+  std::vector<double> e2(n);
+  for (size_t i = 0; i < n; ++i) e2[i] = (*d)[7 * i + 6];
+  const size_t keep = n - static_cast<size_t>(kGyroTrim * static_cast<double>(n));
+  std::nth_element(e2.begin(), e2.begin() + (keep - 1), e2.end());
+  const double limit = e2[keep - 1];
+  double sum[3] = {0, 0, 0}, sum2 = 0, signal2 = 0;
+  size_t m = 0;
+  for (size_t i = 0; i < n && m < keep; ++i) {
+    const double* r = &(*d)[7 * i];
+    if (!(r[6] <= limit)) continue;
+    for (int k = 0; k < 3; ++k) {
+      sum[k] += r[k];
+      signal2 += r[3 + k] * r[3 + k];
+    }
+    sum2 += r[6];
+    ++m;
+  }
+  const double c = static_cast<double>(m);
+  const double bias2 = (sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]) / (c * c);
+  fit.misfit = std::sqrt(std::max(0.0, sum2 / c - bias2));
   fit.bias = std::sqrt(bias2);
-  fit.signal = std::sqrt(signal2 / m);
+  fit.signal = std::sqrt(signal2 / c);
   return fit;
 }
 
@@ -188,6 +205,7 @@ struct Workspace {
   std::vector<double> q;
   std::vector<SampleStatus> status;
   std::vector<double> world;  // R·f of each usable pair
+  std::vector<double> gyro;   // FitGyro's per-pair values
 };
 
 // The mean and RMS spread of R·f over the pairs whose orientation converted.
@@ -253,7 +271,7 @@ Fit FitReading(const Spec& spec, const DetectInput& in, const std::vector<Pair>&
   if (m < pairs.size() * 9 / 10 || m == 0) return fit;  // most samples unreadable this way
   fit.score = fit.residual / g;
   if (!in.gyro.empty()) {
-    const GyroFit gyro = FitGyro(ws->q, ws->status, in, pairs);
+    const GyroFit gyro = FitGyro(ws->q, ws->status, in, pairs, &ws->gyro);
     fit.gyro_rms = gyro.misfit;
     fit.gyro_signal = gyro.signal;
     fit.gyro_bias = gyro.bias;
@@ -315,6 +333,10 @@ absl::Status CheckOptions(const DetectOptions& o) {
     return absl::InvalidArgumentError(
         absl::StrCat("pair tolerance: ", o.pair_tolerance_ns, " ns is negative"));
   }
+  if (!(o.gravity > 0 && o.gravity < kMaxImuValue)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("gravity: ", o.gravity, " m/s^2 is not a positive acceleration"));
+  }
   return absl::OkStatus();
 }
 
@@ -346,6 +368,9 @@ void ScaleImu(const DetectOptions& o, DetectInput* in, ScaledImu* out) {
 constexpr double kSaturatedShare = 0.005;
 constexpr int64_t kSaturatedMin = 5;
 constexpr double kSaturatedFloor = 1.0;  // m/s²: plateaus nearer zero are quantisation
+// m/s²: an axis whose readings span less (at rest, or constant) repeats its extremes as a
+// quantised sensor does, not as one at the end of its range.
+constexpr double kSaturatedSpread = 1.0;
 std::vector<bool> Saturated(absl::Span<const double> accel) {
   const size_t m = accel.size() / 3;
   std::vector<bool> out(m, false);
@@ -358,6 +383,7 @@ std::vector<bool> Saturated(absl::Span<const double> accel) {
       hi = std::max(hi, v);
       lo = std::min(lo, v);
     }
+    if (!(hi - lo >= kSaturatedSpread)) continue;  // an axis that barely moves: no plateau
     for (double edge : {hi, lo}) {
       if (!(std::fabs(edge) >= kSaturatedFloor)) continue;
       int64_t count = 0;
@@ -560,6 +586,13 @@ absl::string_view VerdictName(Verdict v) {
 absl::StatusOr<DetectReport> Detect(const DetectInput& input, const DetectOptions& options) {
   ORIENT_RETURN_IF_ERROR(CheckShapes(input));
   ORIENT_RETURN_IF_ERROR(CheckOptions(options));
+  if (options.representation.has_value() &&
+      InfoOf(*options.representation).value_count != input.value_count) {
+    return absl::InvalidArgumentError(absl::StrCat("orientation: ", input.value_count,
+                                                   " values per sample, but ",
+                                                   InfoOf(*options.representation).name, " holds ",
+                                                   InfoOf(*options.representation).value_count));
+  }
   const std::vector<Spec> readings = Readings(options.representation, input.value_count);
   if (readings.empty()) {
     return absl::InvalidArgumentError(absl::StrCat("no representation holds ", input.value_count,

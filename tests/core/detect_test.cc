@@ -24,6 +24,7 @@ using ::orient::detect_testing::BestSpellings;
 using ::orient::detect_testing::Log;
 using ::orient::detect_testing::RunDetect;
 using ::testing::Contains;
+using ::testing::HasSubstr;
 
 constexpr double kG = 9.80665;
 
@@ -122,6 +123,38 @@ TEST(Detect, AGyroscopeThatDisagreesIsNoFit) {
   for (size_t i = 0; i < log.gyro.size(); i += 3) log.gyro[i] += 1.0;  // 1 rad/s off on x
   EXPECT_EQ(RunDetect(log, true).verdict, Verdict::kNoFit);
   EXPECT_EQ(RunDetect(log, false).verdict, Verdict::kConfident);
+}
+
+TEST(Detect, OneGlitchInTheOrientationsDoesNotHideTheAnswer) {
+  Log log = MakeLog("quat", 1500, 1.0, 0.05, 10);
+  const double glitch[4] = {0.1, -0.7, 0.7, 0.1};  // one sample far from its neighbours
+  std::copy(glitch, glitch + 4, &log.orientation[4 * 700]);
+  const DetectReport r = RunDetect(log, true);
+  EXPECT_EQ(r.verdict, Verdict::kConfident) << r.reason;
+  EXPECT_THAT(BestSpellings(r), Contains("quat"));
+}
+
+TEST(Detect, AnAccelerometerAtRestIsNotSaturated) {
+  // A constant reading repeats its extremes in every sample: no plateau at a range's end.
+  Log log = MakeLog("quat", 500, 1.0, 0.0, 11);
+  for (size_t i = 0; i < log.accel.size(); i += 3) {
+    log.accel[i] = 0.5;
+    log.accel[i + 1] = -1.5;
+    log.accel[i + 2] = 9.6;
+  }
+  EXPECT_EQ(RunDetect(log, false).saturated, 0);
+}
+
+TEST(Detect, OptionsAndShapesOutOfRangeAreRefused) {
+  const Log log = MakeLog("quat", 100, 1.0, 0.05, 12);
+  DetectInput in{4, log.orientation, log.orientation_ns, log.accel, log.imu_ns, {}};
+  DetectOptions options;
+  options.gravity = 0;
+  EXPECT_THAT(Detect(in, options).status().message(), HasSubstr("gravity"));
+  options = DetectOptions();
+  options.representation = Representation::kMatrix;
+  EXPECT_THAT(Detect(in, options).status().message(),
+              HasSubstr("4 values per sample, but matrix holds 9"));
 }
 
 // The rows of a CSV file (a '#' header skipped), as numbers.

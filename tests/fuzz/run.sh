@@ -11,7 +11,7 @@ build=${1:?build dir}
 seconds=${2:?seconds per target}
 shift 2
 targets=("$@")
-[[ ${#targets[@]} -gt 0 ]] || targets=(spec csv convert)
+[[ ${#targets[@]} -gt 0 ]] || targets=(spec csv convert detect)
 
 work="$build/fuzz-work"
 mkdir -p "$work"
