@@ -86,7 +86,8 @@ struct DetectReport {
 
 // Errors (kInvalidArgument): shapes that do not match (values not whole samples, times not one
 // per sample, gyroscope not 3 per IMU sample), timestamps that decrease, no representation with
-// value_count values, an accel_sign other than ±1, a negative pair tolerance.
+// value_count values or a representation asked with another count, an accel_sign other than
+// ±1, a negative pair tolerance, a gravity that is not a positive acceleration.
 absl::StatusOr<DetectReport> Detect(const DetectInput& input, const DetectOptions& options);
 
 }  // namespace orient
