@@ -63,8 +63,8 @@ struct DetectCandidate {
   double score = 0;                     // lower is better: residual/g (+ gyro misfit)
   double residual_m_s2 = 0;             // RMS of R·f about its mean
   double gravity_m_s2 = 0;              // |mean of R·f|
-  double gyro_rms_rad_s = 0;            // RMS of derived rate − gyroscope; NaN without one
-  std::string world_up;                 // "+z", "-y", …: the axis the mean of R·f points along
+  double gyro_rms_rad_s = 0;  // RMS of derived rate − gyroscope about its mean; NaN without one
+  std::string world_up;       // "+z", "-y", …: the axis the mean of R·f points along
   std::vector<std::string> consistent_presets;  // presets whose world has that up axis
   std::vector<std::string> notes;  // other conventions this reading describes (JPL, …)
 };
