@@ -149,7 +149,8 @@ struct GyroFit {
 };
 constexpr double kGyroTrim = 0.01;
 GyroFit FitGyro(const std::vector<double>& q, const std::vector<SampleStatus>& st,
-                const DetectInput& in, const std::vector<Pair>& pairs, std::vector<double>* d) {
+                const DetectInput& in, const std::vector<Pair>& pairs, std::vector<double>* d,
+                std::vector<double>* e2) {
   d->clear();  // per pair: the difference (3), the gyroscope's rate (3), |difference|²
   // Every pair of a short log, evenly spread ones of a long log: the RMS of kGyroPairs
   // differences is as telling, and the rate estimate is the costliest step per reading.
@@ -174,11 +175,11 @@ GyroFit FitGyro(const std::vector<double>& q, const std::vector<SampleStatus>& s
   const size_t n = d->size() / 7;
   if (n == 0) return fit;
   // The largest |difference|² kept.
-  std::vector<double> e2(n);
-  for (size_t i = 0; i < n; ++i) e2[i] = (*d)[7 * i + 6];
+  e2->resize(n);
+  for (size_t i = 0; i < n; ++i) (*e2)[i] = (*d)[7 * i + 6];
   const size_t keep = n - static_cast<size_t>(kGyroTrim * static_cast<double>(n));
-  std::nth_element(e2.begin(), e2.begin() + (keep - 1), e2.end());
-  const double limit = e2[keep - 1];
+  std::nth_element(e2->begin(), e2->begin() + (keep - 1), e2->end());
+  const double limit = (*e2)[keep - 1];
   double sum[3] = {0, 0, 0}, sum2 = 0, signal2 = 0;
   size_t m = 0;
   for (size_t i = 0; i < n && m < keep; ++i) {
@@ -204,8 +205,9 @@ GyroFit FitGyro(const std::vector<double>& q, const std::vector<SampleStatus>& s
 struct Workspace {
   std::vector<double> q;
   std::vector<SampleStatus> status;
-  std::vector<double> world;  // R·f of each usable pair
-  std::vector<double> gyro;   // FitGyro's per-pair values
+  std::vector<double> world;    // R·f of each usable pair
+  std::vector<double> gyro;     // FitGyro's per-pair values
+  std::vector<double> gyro_e2;  // and their |difference|², partly sorted
 };
 
 // The mean and RMS spread of R·f over the pairs whose orientation converted.
@@ -271,7 +273,7 @@ Fit FitReading(const Spec& spec, const DetectInput& in, const std::vector<Pair>&
   if (m < pairs.size() * 9 / 10 || m == 0) return fit;  // most samples unreadable this way
   fit.score = fit.residual / g;
   if (!in.gyro.empty()) {
-    const GyroFit gyro = FitGyro(ws->q, ws->status, in, pairs, &ws->gyro);
+    const GyroFit gyro = FitGyro(ws->q, ws->status, in, pairs, &ws->gyro, &ws->gyro_e2);
     fit.gyro_rms = gyro.misfit;
     fit.gyro_signal = gyro.signal;
     fit.gyro_bias = gyro.bias;
